@@ -1,0 +1,70 @@
+//! The flight: a list of stages (ascent, descent), each a vertical model with a terminator, run by
+//! one fixed-step RK4 integrator in latitude–longitude–altitude (after Tawhiri's `models.py` and
+//! `solver.pyx`). The horizontal motion is the (perturbed) wind, paper section III.A; the vertical
+//! motion and the gas and film temperatures come from the stage's [`VerticalModel`]. The
+//! integrator knows nothing about balloons.
+
+use crate::weather::{AirState, SurfaceState};
+
+/// The integrated state. Temperatures are those of the lifting gas and the latex film (K); models
+/// without a thermal model leave them at their launch values.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FlightState {
+    /// Seconds since launch.
+    pub t_s: f64,
+    pub lat_deg: f64,
+    pub lon_deg: f64,
+    /// Geometric altitude, m MSL.
+    pub alt_m: f64,
+    pub gas_temperature_k: f64,
+    pub film_temperature_k: f64,
+}
+
+/// What a vertical model sees at one evaluation point.
+#[derive(Clone, Copy, Debug)]
+pub struct Conditions {
+    /// Absolute time, Unix s.
+    pub time_unix_s: f64,
+    pub air: AirState,
+    pub surface: SurfaceState,
+}
+
+/// Time derivatives a vertical model returns.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct VerticalRates {
+    /// dz/dt, m/s, up positive.
+    pub vertical_speed_mps: f64,
+    /// dT_gas/dt, K/s.
+    pub gas_temperature_rate_k_per_s: f64,
+    /// dT_film/dt, K/s.
+    pub film_temperature_rate_k_per_s: f64,
+}
+
+/// The vertical part of one stage of flight.
+pub trait VerticalModel: Send + Sync {
+    /// Rates at a state under given conditions.
+    fn rates(&self, state: &FlightState, at: &Conditions) -> VerticalRates;
+
+    /// The stage's own terminator as an event function: negative while the stage goes on, zero or
+    /// positive once it has ended (ascent: 2r − burst diameter, or altitude − burst altitude).
+    /// `None` for a stage that only ends on the ground. The integrator locates the zero inside
+    /// the step.
+    fn terminator(&self, state: &FlightState, at: &Conditions) -> Option<f64>;
+
+    /// Balloon radius, m, for the trajectory output (0 where there is no balloon).
+    fn radius_m(&self, state: &FlightState, at: &Conditions) -> f64;
+}
+
+/// One point of a path as the zone checker and the reports need it: where, when, and the air
+/// pressure and terrain there (for flight-level and AGL limits).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PathPoint {
+    pub time_unix_s: f64,
+    pub lat_deg: f64,
+    /// −180..180.
+    pub lon_deg: f64,
+    /// m MSL.
+    pub alt_m: f64,
+    pub pressure_pa: f64,
+    pub terrain_m: f64,
+}

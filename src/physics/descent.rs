@@ -1,0 +1,72 @@
+//! Descent under parachute (paper II.E, eqs 15–16): the ballistic coefficient BC = C_d A / m
+//! (m²/kg) is constant through the descent, so the terminal speed is v(h) = sqrt(2 g / (ρ(h) BC)).
+//! From a sea-level descent rate v₀ (what Tawhiri/SondeHub users give) BC = 2 g / (ρ₀ v₀²), which
+//! makes v(h) = v₀ sqrt(ρ₀ / ρ(h)): the standard profile's descent is the same model.
+
+use crate::atmosphere::{G0, RHO0};
+use crate::flight::{Conditions, FlightState, VerticalModel, VerticalRates};
+
+/// Ballistic coefficient from a descent rate measured at air density ρ (eq 16), m²/kg.
+pub fn ballistic_coefficient_from_rate(descent_rate_mps: f64, density_kg_m3: f64) -> f64 {
+    2.0 * G0 / (density_kg_m3 * descent_rate_mps * descent_rate_mps)
+}
+
+/// Ballistic coefficient from a descent rate at sea level in the standard atmosphere, m²/kg.
+pub fn ballistic_coefficient_from_sea_level_rate(descent_rate_mps: f64) -> f64 {
+    ballistic_coefficient_from_rate(descent_rate_mps, RHO0)
+}
+
+/// Terminal descent speed (positive, m/s) at density ρ for a ballistic coefficient (eq 16
+/// inverted).
+pub fn descent_speed_mps(ballistic_coefficient_m2_per_kg: f64, density_kg_m3: f64) -> f64 {
+    (2.0 * G0 / (density_kg_m3 * ballistic_coefficient_m2_per_kg)).sqrt()
+}
+
+/// The descent stage: terminal speed at the local density, ends on the ground.
+#[derive(Clone, Copy, Debug)]
+pub struct ParachuteDescent {
+    pub ballistic_coefficient_m2_per_kg: f64,
+}
+
+impl VerticalModel for ParachuteDescent {
+    fn rates(&self, _state: &FlightState, at: &Conditions) -> VerticalRates {
+        VerticalRates {
+            vertical_speed_mps: -descent_speed_mps(
+                self.ballistic_coefficient_m2_per_kg,
+                at.air.density_kg_m3,
+            ),
+            ..VerticalRates::default()
+        }
+    }
+
+    fn terminator(&self, _state: &FlightState, _at: &Conditions) -> Option<f64> {
+        None
+    }
+
+    fn radius_m(&self, _state: &FlightState, _at: &Conditions) -> f64 {
+        0.0
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::atmosphere::standard_at;
+
+    #[test]
+    fn a_sea_level_rate_round_trips_through_the_ballistic_coefficient() {
+        let bc = ballistic_coefficient_from_sea_level_rate(5.0);
+        // 2·9.80665 / (1.225·25) = 0.64044 m²/kg.
+        assert!((bc - 0.640_44).abs() < 1e-4, "{bc}");
+        assert!((descent_speed_mps(bc, RHO0) - 5.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn descent_is_faster_in_thin_air_as_sqrt_of_density() {
+        let bc = ballistic_coefficient_from_sea_level_rate(5.0);
+        let rho = standard_at(30_000.0).density_kg_m3;
+        let v = descent_speed_mps(bc, rho);
+        assert!((v - 5.0 * (RHO0 / rho).sqrt()).abs() < 1e-9);
+        assert!(v > 40.0 && v < 45.0, "{v}");
+    }
+}

@@ -1,0 +1,3 @@
+//! Balloon physics: drag coefficient, canopy and gas, thermal model, solar position, descent.
+
+pub mod descent;
