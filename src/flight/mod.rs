@@ -4,6 +4,9 @@
 //! motion and the gas and film temperatures come from the stage's [`VerticalModel`]. The
 //! integrator knows nothing about balloons.
 
+pub mod integrator;
+pub mod standard;
+
 use crate::weather::{AirState, SurfaceState};
 
 /// The integrated state. Temperatures are those of the lifting gas and the latex film (K); models

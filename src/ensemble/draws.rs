@@ -1,0 +1,137 @@
+//! Per-member draws of the uncertain parameters (paper section V; defaults in
+//! [`crate::plan::Uncertainty`]). Member i draws from `ChaCha8Rng` seeded with the plan's seed on
+//! stream i, always in the same order and always every variable (whichever profile flies), so a
+//! member's numbers depend on (seed, i) alone: not on the thread, the shard or the other members.
+
+use rand::rngs::ChaCha8Rng;
+use rand::{RngExt, SeedableRng};
+use serde::Serialize;
+
+use crate::plan::Uncertainty;
+
+/// Weibull scale of the burst diameter as a multiple of the nominal diameter (Sóbester et al.,
+/// ASTRA: λ = 1.1212 × nominal; with k = 14.4 the mean is 1.081 × nominal).
+pub const BURST_DIAMETER_WEIBULL_SCALE: f64 = 1.1212;
+
+/// Smallest value a unity-mean factor may take: normals are truncated here so that a far tail
+/// draw (more than 12 sd at the defaults) cannot make a mass, a Cd or a rate non-positive.
+const MIN_FACTOR: f64 = 0.05;
+
+/// One member's parameters, as factors on the plan's nominal values.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct MemberDraw {
+    /// Gas mass factor, Normal(1, σ).
+    pub gas_mass_factor: f64,
+    /// Cd scale, Normal(1, σ).
+    pub drag_scale: f64,
+    /// Burst diameter factor on the nominal diameter, Weibull(k, 1.1212); 1 when k = 0 or off.
+    pub burst_diameter_factor: f64,
+    /// Ballistic coefficient factor, Normal(1, σ).
+    pub ballistic_coefficient_factor: f64,
+    /// Launch time offset, s, Normal(0, σ).
+    pub launch_offset_s: f64,
+    /// Standard profile: factors on the ascent rate, burst altitude and descent rate.
+    pub ascent_rate_factor: f64,
+    pub burst_altitude_factor: f64,
+    pub descent_rate_factor: f64,
+}
+
+impl MemberDraw {
+    /// Every factor 1, no offset: the nominal flight.
+    pub const NOMINAL: MemberDraw = MemberDraw {
+        gas_mass_factor: 1.0,
+        drag_scale: 1.0,
+        burst_diameter_factor: 1.0,
+        ballistic_coefficient_factor: 1.0,
+        launch_offset_s: 0.0,
+        ascent_rate_factor: 1.0,
+        burst_altitude_factor: 1.0,
+        descent_rate_factor: 1.0,
+    };
+
+    /// The draws of member `member` for `seed`.
+    pub fn draw(u: &Uncertainty, seed: u64, member: u64) -> MemberDraw {
+        if !u.enabled {
+            return MemberDraw::NOMINAL;
+        }
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        rng.set_stream(member);
+        let mut factor = |sd: f64| -> f64 {
+            let z: f64 = rng.sample(rand_distr::StandardNormal);
+            (1.0 + sd * z).max(MIN_FACTOR)
+        };
+        let gas_mass_factor = factor(u.gas_mass);
+        let drag_scale = factor(u.drag_scale);
+        let ballistic_coefficient_factor = factor(u.ballistic_coefficient);
+        let ascent_rate_factor = factor(u.ascent_rate);
+        let burst_altitude_factor = factor(u.burst_altitude);
+        let descent_rate_factor = factor(u.descent_rate);
+        let z_launch: f64 = rng.sample(rand_distr::StandardNormal);
+        let w: f64 = rng.random();
+        let burst_diameter_factor = if u.burst_shape > 0.0 {
+            // Inverse CDF of Weibull(λ, k): λ (−ln(1 − w))^(1/k); w ∈ [0, 1).
+            weibull_quantile(BURST_DIAMETER_WEIBULL_SCALE, u.burst_shape, w).max(MIN_FACTOR)
+        } else {
+            1.0
+        };
+        MemberDraw {
+            gas_mass_factor,
+            drag_scale,
+            burst_diameter_factor,
+            ballistic_coefficient_factor,
+            launch_offset_s: u.launch_time_s * z_launch,
+            ascent_rate_factor,
+            burst_altitude_factor,
+            descent_rate_factor,
+        }
+    }
+}
+
+/// Quantile of the Weibull distribution with scale λ and shape k at probability w.
+pub fn weibull_quantile(scale: f64, shape: f64, w: f64) -> f64 {
+    scale * (-(1.0 - w).ln()).powf(1.0 / shape)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn draws_depend_on_seed_and_member_only() {
+        let u = Uncertainty::default();
+        assert_eq!(MemberDraw::draw(&u, 1, 7), MemberDraw::draw(&u, 1, 7));
+        assert_ne!(MemberDraw::draw(&u, 1, 7), MemberDraw::draw(&u, 1, 8));
+        assert_ne!(MemberDraw::draw(&u, 2, 7), MemberDraw::draw(&u, 1, 7));
+        let off = Uncertainty {
+            enabled: false,
+            ..u
+        };
+        assert_eq!(MemberDraw::draw(&off, 1, 7), MemberDraw::NOMINAL);
+    }
+
+    #[test]
+    fn the_moments_match_the_paper_defaults() {
+        let u = Uncertainty::default();
+        let n = 20_000;
+        let draws: Vec<MemberDraw> = (0..n).map(|i| MemberDraw::draw(&u, 42, i)).collect();
+        let mean = |f: fn(&MemberDraw) -> f64| draws.iter().map(f).sum::<f64>() / n as f64;
+        let sd = |f: fn(&MemberDraw) -> f64| {
+            let m = mean(f);
+            (draws.iter().map(|d| (f(d) - m).powi(2)).sum::<f64>() / n as f64).sqrt()
+        };
+        assert!((sd(|d| d.drag_scale) - 0.075).abs() < 0.003);
+        assert!((sd(|d| d.gas_mass_factor) - 0.02).abs() < 0.001);
+        assert!((mean(|d| d.drag_scale) - 1.0).abs() < 0.002);
+        // Weibull(k = 14.4, λ = 1.1212): mean = λ Γ(1 + 1/k) = 1.1212 × 0.96364 = 1.0804.
+        assert!((mean(|d| d.burst_diameter_factor) - 1.0804).abs() < 0.002);
+        // Γ(1 + 2/k) − Γ(1 + 1/k)² gives sd = λ × 0.0818 ≈ 0.0918.
+        assert!((sd(|d| d.burst_diameter_factor) - 0.0918).abs() < 0.004);
+        assert_eq!(mean(|d| d.launch_offset_s), 0.0);
+    }
+
+    #[test]
+    fn weibull_quantile_gives_the_known_median() {
+        // Median of Weibull(λ, k) = λ (ln 2)^(1/k).
+        assert!((weibull_quantile(2.0, 3.0, 0.5) - 2.0 * 2f64.ln().powf(1.0 / 3.0)).abs() < 1e-12);
+    }
+}

@@ -1,0 +1,381 @@
+//! Fixed-step classical RK4 over the state (lat, lon, alt, T_gas, T_film), with the stage's
+//! terminators located inside the step (not "at the last whole step").
+//!
+//! Horizontal equations (DESIGN.md, paper III.A: the balloon moves with the wind):
+//! dφ/dt = v / (R + h), dλ/dt = u / ((R + h) cos φ), R = 6 371 009 m, φ and λ in radians.
+//! Events: after a step from y₀ to y₁ whose event function changes sign, the step length θh with
+//! g(y(θh)) = 0 is found by the Illinois variant of regula falsi, re-integrating one RK4 step of
+//! length θh from y₀ at each iterate; the event point is that state, to the integrator's accuracy.
+//! Leaving the weather's coverage ends the flight at the last point inside, with status
+//! `left_coverage` (never clamped).
+
+use super::{Conditions, FlightState, PathPoint, VerticalModel};
+use crate::atmosphere::R_EARTH;
+use crate::outcome::FlightStatus;
+use crate::weather::{OutOfCoverage, Weather};
+
+/// Perturbs the wind at a point (the ensemble's wind error field); the identity for the nominal
+/// flight.
+pub trait WindPerturbation {
+    /// The perturbed (east, north) wind at a point, m/s.
+    fn perturb(&self, lat_deg: f64, lon_deg: f64, east_mps: f64, north_mps: f64) -> (f64, f64);
+}
+
+/// No perturbation.
+pub struct NoPerturbation;
+
+impl WindPerturbation for NoPerturbation {
+    fn perturb(&self, _lat: f64, _lon: f64, east_mps: f64, north_mps: f64) -> (f64, f64) {
+        (east_mps, north_mps)
+    }
+}
+
+/// Which stage a point belongs to.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Phase {
+    Ascent,
+    Descent,
+}
+
+/// One accepted point of the path with what the outputs need there.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TrackPoint {
+    pub state: FlightState,
+    pub point: PathPoint,
+    pub phase: Phase,
+    pub vertical_speed_mps: f64,
+    pub air_temperature_k: f64,
+    pub radius_m: f64,
+}
+
+/// Settings of one integration.
+pub struct FlightSetup<'a> {
+    pub weather: &'a dyn Weather,
+    pub wind: &'a dyn WindPerturbation,
+    /// Absolute launch time, Unix s.
+    pub launch_unix_s: f64,
+    /// RK4 step, s.
+    pub time_step_s: f64,
+    /// A flight still aloft after this long ends with status `max_time`, s.
+    pub max_duration_s: f64,
+}
+
+/// How a flight went.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FlightResult {
+    pub status: FlightStatus,
+    pub launch: TrackPoint,
+    /// The burst point (located inside its step); `None` if the flight ended before bursting.
+    pub burst: Option<TrackPoint>,
+    /// The last point: the landing when `status` is `Landed`.
+    pub end: TrackPoint,
+}
+
+const N: usize = 5;
+type Vector = [f64; N];
+
+fn to_vector(s: &FlightState) -> Vector {
+    [
+        s.lat_deg,
+        s.lon_deg,
+        s.alt_m,
+        s.gas_temperature_k,
+        s.film_temperature_k,
+    ]
+}
+
+fn from_vector(t_s: f64, y: &Vector) -> FlightState {
+    FlightState {
+        t_s,
+        lat_deg: y[0],
+        lon_deg: wrap_longitude(y[1]),
+        alt_m: y[2],
+        gas_temperature_k: y[3],
+        film_temperature_k: y[4],
+    }
+}
+
+/// Longitude into −180..180 as a path crosses the antimeridian.
+fn wrap_longitude(lon: f64) -> f64 {
+    if (-180.0..180.0).contains(&lon) {
+        lon
+    } else {
+        (lon + 180.0).rem_euclid(360.0) - 180.0
+    }
+}
+
+fn axpy(y: &Vector, h: f64, k: &Vector) -> Vector {
+    let mut out = *y;
+    for i in 0..N {
+        out[i] += h * k[i];
+    }
+    out
+}
+
+/// An evaluated point: the derivative and the conditions it was computed under.
+#[derive(Clone, Copy)]
+struct Eval {
+    dy: Vector,
+    at: Conditions,
+}
+
+struct Stepper<'a> {
+    setup: &'a FlightSetup<'a>,
+    model: &'a dyn VerticalModel,
+}
+
+impl Stepper<'_> {
+    fn conditions(&self, s: &FlightState) -> Result<Conditions, OutOfCoverage> {
+        let time_unix_s = self.setup.launch_unix_s + s.t_s;
+        if !(s.lat_deg.abs() <= 90.0 && s.alt_m.is_finite()) {
+            return Err(OutOfCoverage);
+        }
+        let air = self
+            .setup
+            .weather
+            .air(time_unix_s, s.lat_deg, s.lon_deg, s.alt_m)?;
+        let surface = self.setup.weather.surface(time_unix_s, s.lat_deg, s.lon_deg)?;
+        Ok(Conditions {
+            time_unix_s,
+            air,
+            surface,
+        })
+    }
+
+    fn eval(&self, t_s: f64, y: &Vector) -> Result<Eval, OutOfCoverage> {
+        let s = from_vector(t_s, y);
+        let at = self.conditions(&s)?;
+        let (u, v) =
+            self.setup
+                .wind
+                .perturb(s.lat_deg, s.lon_deg, at.air.wind_east_mps, at.air.wind_north_mps);
+        let rates = self.model.rates(&s, &at);
+        let r = R_EARTH + s.alt_m;
+        let dlat = (v / r).to_degrees();
+        let dlon = (u / (r * s.lat_deg.to_radians().cos().max(1e-9))).to_degrees();
+        Ok(Eval {
+            dy: [
+                dlat,
+                dlon,
+                rates.vertical_speed_mps,
+                rates.gas_temperature_rate_k_per_s,
+                rates.film_temperature_rate_k_per_s,
+            ],
+            at,
+        })
+    }
+
+    /// One RK4 step of length h from (t, y) whose first stage `k1` is already known.
+    fn step(&self, t: f64, y: &Vector, k1: &Vector, h: f64) -> Result<Vector, OutOfCoverage> {
+        let k2 = self.eval(t + 0.5 * h, &axpy(y, 0.5 * h, k1))?.dy;
+        let k3 = self.eval(t + 0.5 * h, &axpy(y, 0.5 * h, &k2))?.dy;
+        let k4 = self.eval(t + h, &axpy(y, h, &k3))?.dy;
+        let mut out = *y;
+        for i in 0..N {
+            out[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+        }
+        Ok(out)
+    }
+
+    fn track(&self, s: FlightState, e: &Eval, phase: Phase) -> TrackPoint {
+        TrackPoint {
+            state: s,
+            point: PathPoint {
+                time_unix_s: e.at.time_unix_s,
+                lat_deg: s.lat_deg,
+                lon_deg: s.lon_deg,
+                alt_m: s.alt_m,
+                pressure_pa: e.at.air.pressure_pa,
+                terrain_m: e.at.surface.terrain_m,
+            },
+            phase,
+            vertical_speed_mps: e.dy[2],
+            air_temperature_k: e.at.air.temperature_k,
+            radius_m: self.model.radius_m(&s, &e.at),
+        }
+    }
+}
+
+/// The event functions of a stage: its own terminator, and for the descent the ground
+/// (altitude − terrain, which ends the flight when it reaches zero).
+fn event_value(model: &dyn VerticalModel, phase: Phase, s: &FlightState, at: &Conditions) -> f64 {
+    match phase {
+        Phase::Ascent => model.terminator(s, at).unwrap_or(f64::NEG_INFINITY),
+        Phase::Descent => at.surface.terrain_m - s.alt_m,
+    }
+}
+
+/// Outcome of running one stage.
+enum StageEnd {
+    /// The stage's event was reached at this point.
+    Event(TrackPoint),
+    /// The flight left the weather's coverage after this point.
+    LeftCoverage(TrackPoint),
+    /// The maximum duration was reached at this point.
+    MaxTime(TrackPoint),
+}
+
+fn run_stage(
+    setup: &FlightSetup,
+    model: &dyn VerticalModel,
+    phase: Phase,
+    start: FlightState,
+    observer: &mut dyn FnMut(&TrackPoint),
+    emit_start: bool,
+) -> Result<StageEnd, TrackPoint> {
+    let stepper = Stepper { setup, model };
+    let h = setup.time_step_s;
+    let mut t = start.t_s;
+    let mut y = to_vector(&start);
+    let mut e0 = match stepper.eval(t, &y) {
+        Ok(e) => e,
+        Err(OutOfCoverage) => {
+            // Only reachable if the start point itself is uncovered: the caller checks the launch.
+            return Err(TrackPoint {
+                state: start,
+                point: PathPoint {
+                    time_unix_s: setup.launch_unix_s + start.t_s,
+                    lat_deg: start.lat_deg,
+                    lon_deg: start.lon_deg,
+                    alt_m: start.alt_m,
+                    pressure_pa: f64::NAN,
+                    terrain_m: f64::NAN,
+                },
+                phase,
+                vertical_speed_mps: 0.0,
+                air_temperature_k: f64::NAN,
+                radius_m: 0.0,
+            });
+        }
+    };
+    let mut p0 = stepper.track(from_vector(t, &y), &e0, phase);
+    if emit_start {
+        observer(&p0);
+    }
+    let mut g0 = event_value(model, phase, &p0.state, &e0.at);
+    if g0 >= 0.0 {
+        return Ok(StageEnd::Event(p0));
+    }
+    loop {
+        if t >= setup.max_duration_s {
+            return Ok(StageEnd::MaxTime(p0));
+        }
+        let y1 = match stepper.step(t, &y, &e0.dy, h) {
+            Ok(v) => v,
+            Err(OutOfCoverage) => return Ok(StageEnd::LeftCoverage(p0)),
+        };
+        let e1 = match stepper.eval(t + h, &y1) {
+            Ok(e) => e,
+            Err(OutOfCoverage) => return Ok(StageEnd::LeftCoverage(p0)),
+        };
+        let s1 = from_vector(t + h, &y1);
+        let g1 = event_value(model, phase, &s1, &e1.at);
+        if g1 >= 0.0 {
+            // Locate the event inside the step: Illinois regula falsi on θ ∈ (0, 1].
+            let (mut lo, mut glo, mut hi, mut ghi) = (0.0f64, g0, 1.0f64, g1);
+            let mut best = (1.0, y1, e1);
+            let mut side = 0i8;
+            for _ in 0..30 {
+                let theta = (lo - glo * (hi - lo) / (ghi - glo)).clamp(lo, hi);
+                let yt = match stepper.step(t, &y, &e0.dy, theta * h) {
+                    Ok(v) => v,
+                    Err(OutOfCoverage) => break,
+                };
+                let et = match stepper.eval(t + theta * h, &yt) {
+                    Ok(e) => e,
+                    Err(OutOfCoverage) => break,
+                };
+                let gt = event_value(model, phase, &from_vector(t + theta * h, &yt), &et.at);
+                if gt >= 0.0 {
+                    best = (theta, yt, et);
+                    hi = theta;
+                    ghi = gt;
+                    if side == 1 {
+                        glo *= 0.5;
+                    }
+                    side = 1;
+                } else {
+                    lo = theta;
+                    glo = gt;
+                    if side == -1 {
+                        ghi *= 0.5;
+                    }
+                    side = -1;
+                }
+                if gt.abs() < 1e-6 || (hi - lo) * h < 1e-6 {
+                    break;
+                }
+            }
+            let (theta, ye, ee) = best;
+            let se = from_vector(t + theta * h, &ye);
+            let pe = stepper.track(se, &ee, phase);
+            observer(&pe);
+            return Ok(StageEnd::Event(pe));
+        }
+        let p1 = stepper.track(s1, &e1, phase);
+        observer(&p1);
+        t += h;
+        y = y1;
+        e0 = e1;
+        p0 = p1;
+        g0 = g1;
+    }
+}
+
+/// Fly ascent then descent from `start` (t_s = 0 at launch), calling `observer` with every
+/// accepted point in order (launch, each step, burst, each step, landing). Returns `None` when the
+/// launch point itself is outside the weather.
+pub fn fly(
+    setup: &FlightSetup,
+    ascent: &dyn VerticalModel,
+    descent: &dyn VerticalModel,
+    start: FlightState,
+    observer: &mut dyn FnMut(&TrackPoint),
+) -> Option<FlightResult> {
+    let mut launch: Option<TrackPoint> = None;
+    let mut first = |p: &TrackPoint| {
+        if launch.is_none() {
+            launch = Some(*p);
+        }
+        observer(p);
+    };
+    let ascent_end = run_stage(setup, ascent, Phase::Ascent, start, &mut first, true).ok()?;
+    let launch = launch?;
+    let burst = match ascent_end {
+        StageEnd::Event(p) => p,
+        StageEnd::LeftCoverage(p) => {
+            return Some(FlightResult {
+                status: FlightStatus::LeftCoverage,
+                launch,
+                burst: None,
+                end: p,
+            });
+        }
+        StageEnd::MaxTime(p) => {
+            return Some(FlightResult {
+                status: FlightStatus::MaxTime,
+                launch,
+                burst: None,
+                end: p,
+            });
+        }
+    };
+    let descent_end = match run_stage(setup, descent, Phase::Descent, burst.state, observer, false) {
+        Ok(end) => end,
+        Err(p) => StageEnd::LeftCoverage(p),
+    };
+    let (status, end) = match descent_end {
+        StageEnd::Event(p) => (FlightStatus::Landed, p),
+        StageEnd::LeftCoverage(p) => (FlightStatus::LeftCoverage, p),
+        StageEnd::MaxTime(p) => (FlightStatus::MaxTime, p),
+    };
+    Some(FlightResult {
+        status,
+        launch,
+        burst: Some(TrackPoint {
+            phase: Phase::Descent,
+            ..burst
+        }),
+        end,
+    })
+}
