@@ -1,1 +1,95 @@
-fn main() {}
+//! The habrisk command: parse the arguments, call the library, map the outcome to an exit code
+//! (0 GO, 3 NO-GO, 4 INCONCLUSIVE, 2 bad input, 1 internal error). Errors reach the user as one
+//! line, never a backtrace.
+#![forbid(unsafe_code)]
+
+mod cli;
+
+use std::process::ExitCode;
+
+use clap::Parser;
+use cli::{Cli, Command, ImportFrom, WeatherCommand, ZonesCommand};
+use habrisk::commands::{self, AssessOptions, SimulateOptions};
+use habrisk::geofence::ImportFormat;
+
+fn run(cli: Cli) -> habrisk::Result<i32> {
+    let command_line: Vec<String> = std::env::args().collect();
+    match cli.command {
+        Command::Assess(a) => {
+            let opts = AssessOptions {
+                plan: a.plan,
+                zones: a.zones,
+                weather: a.weather,
+                members: a.members,
+                seed: a.seed,
+                out: a.out,
+                force: a.force,
+                confidence: a.confidence,
+                threads: a.threads,
+                template: a.template,
+                basemap: a.basemap,
+                command_line,
+            };
+            let run = commands::assess(&opts, true)?;
+            if a.json {
+                println!("{}", run.summary_json);
+            } else {
+                print!("{}", run.table);
+            }
+            Ok(run.decision.exit_code())
+        }
+        Command::Simulate(s) => {
+            let opts = SimulateOptions {
+                plan: s.plan,
+                weather: s.weather,
+                out: s.out,
+                force: s.force,
+            };
+            let run = commands::simulate(&opts)?;
+            if s.json {
+                println!("{}", run.summary_json);
+            } else {
+                print!("{}", run.table);
+            }
+            Ok(0)
+        }
+        Command::Zones(ZonesCommand::Check { paths }) => {
+            print!("{}", habrisk::geofence::check_report(&paths)?);
+            Ok(0)
+        }
+        Command::Zones(ZonesCommand::Import { from, file }) => {
+            let format = match from {
+                ImportFrom::Openair => ImportFormat::OpenAir,
+                ImportFrom::Faa => ImportFormat::Faa,
+            };
+            println!("{}", habrisk::geofence::import(format, &file)?);
+            Ok(0)
+        }
+        Command::Weather(WeatherCommand::Info { files }) => {
+            print!("{}", habrisk::weather::grib::weather_info(&files)?);
+            Ok(0)
+        }
+        Command::Balloons { json } => {
+            print!("{}", commands::balloons(json));
+            Ok(0)
+        }
+        Command::Verify { dir } => commands::verify(&dir),
+    }
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    // A panic is a bug: say so in one line and exit 1, as the contract asks.
+    std::panic::set_hook(Box::new(|info| {
+        eprintln!("habrisk: internal error: {info}");
+    }));
+    let code = match std::panic::catch_unwind(|| run(cli)) {
+        Ok(Ok(code)) => code,
+        Ok(Err(e)) => {
+            eprintln!("habrisk: error: {e}");
+            e.exit_code()
+        }
+        Err(_) => 1,
+    };
+    ExitCode::from(u8::try_from(code).unwrap_or(1))
+}

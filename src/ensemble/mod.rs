@@ -9,9 +9,7 @@ pub mod wind;
 
 use rayon::prelude::*;
 
-use crate::flight::integrator::{
-    FlightSetup, NoPerturbation, TrackPoint, WindPerturbation, fly,
-};
+use crate::flight::integrator::{FlightSetup, NoPerturbation, TrackPoint, WindPerturbation, fly};
 use crate::flight::{FlightState, PathPoint, VerticalModel};
 use crate::outcome::{FlightStatus, ZoneEntry};
 use crate::plan::Uncertainty;
@@ -106,7 +104,12 @@ fn start_state(weather: &dyn Weather, launch: &LaunchSite, offset_s: f64) -> Opt
     let t = launch.time_unix_s + offset_s;
     let alt_m = match launch.alt_m {
         Some(a) => a,
-        None => weather.surface(t, launch.lat_deg, launch.lon_deg).ok()?.terrain_m,
+        None => {
+            weather
+                .surface(t, launch.lat_deg, launch.lon_deg)
+                .ok()?
+                .terrain_m
+        }
     };
     let air = weather.air(t, launch.lat_deg, launch.lon_deg, alt_m).ok()?;
     Some(FlightState {
@@ -141,9 +144,13 @@ pub fn fly_member(
 }
 
 /// Fly the nominal flight (every factor 1, no wind error) and return every point.
-pub fn nominal_track(spec: &EnsembleSpec) -> Option<(crate::flight::integrator::FlightResult, Vec<TrackPoint>)> {
+pub fn nominal_track(
+    spec: &EnsembleSpec,
+) -> Option<(crate::flight::integrator::FlightResult, Vec<TrackPoint>)> {
     let mut points = Vec::new();
-    let r = fly_member(spec, &MemberDraw::NOMINAL, &NoPerturbation, &mut |p| points.push(*p))?;
+    let r = fly_member(spec, &MemberDraw::NOMINAL, &NoPerturbation, &mut |p| {
+        points.push(*p)
+    })?;
     Some((r, points))
 }
 
@@ -274,7 +281,11 @@ mod tests {
     use super::*;
     use crate::weather::builtin::BuiltinWeather;
 
-    fn spec<'a>(w: &'a BuiltinWeather, m: &'a StandardModels, u: &'a Uncertainty) -> EnsembleSpec<'a> {
+    fn spec<'a>(
+        w: &'a BuiltinWeather,
+        m: &'a StandardModels,
+        u: &'a Uncertainty,
+    ) -> EnsembleSpec<'a> {
         EnsembleSpec {
             weather: w,
             models: m,

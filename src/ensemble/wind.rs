@@ -43,6 +43,9 @@ pub fn column_normals(seed: u64, member: u64, i: i64, j: i64) -> (f64, f64) {
     (r * phi.cos(), r * phi.sin())
 }
 
+/// A cell's south-west column index and its four corners' (θ, s).
+type CellCorners = (i64, i64, [(f64, f64); 4]);
+
 /// The wind error field of one member.
 pub struct WindErrorField {
     seed: u64,
@@ -54,7 +57,7 @@ pub struct WindErrorField {
     sd_speed: f64,
     /// The last cell's corner values (i₀, j₀, [(θ, s); 4]): a balloon stays in one cell for many
     /// steps, so the hashes are computed once per cell.
-    cache: Cell<Option<(i64, i64, [(f64, f64); 4])>>,
+    cache: Cell<Option<CellCorners>>,
 }
 
 impl WindErrorField {
@@ -115,7 +118,10 @@ impl WindPerturbation for WindErrorField {
         let (theta, s) = self.at(lat_deg, lon_deg);
         let (sin, cos) = theta.sin_cos();
         // Clockwise rotation by θ of the vector (east, north).
-        (s * (east * cos + north * sin), s * (north * cos - east * sin))
+        (
+            s * (east * cos + north * sin),
+            s * (north * cos - east * sin),
+        )
     }
 }
 
@@ -150,7 +156,10 @@ mod tests {
         let b = g.at(10.0, 10.0);
         assert_eq!(g.at(39.1, -76.9), a1);
         assert_eq!(f.at(10.0, 10.0), b);
-        assert_ne!(WindErrorField::new(1, 6, ColumnGrid::HALF_DEGREE, 5.0, 0.05).at(39.1, -76.9), a1);
+        assert_ne!(
+            WindErrorField::new(1, 6, ColumnGrid::HALF_DEGREE, 5.0, 0.05).at(39.1, -76.9),
+            a1
+        );
     }
 
     #[test]

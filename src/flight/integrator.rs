@@ -134,7 +134,10 @@ impl Stepper<'_> {
             .setup
             .weather
             .air(time_unix_s, s.lat_deg, s.lon_deg, s.alt_m)?;
-        let surface = self.setup.weather.surface(time_unix_s, s.lat_deg, s.lon_deg)?;
+        let surface = self
+            .setup
+            .weather
+            .surface(time_unix_s, s.lat_deg, s.lon_deg)?;
         Ok(Conditions {
             time_unix_s,
             air,
@@ -145,10 +148,12 @@ impl Stepper<'_> {
     fn eval(&self, t_s: f64, y: &Vector) -> Result<Eval, OutOfCoverage> {
         let s = from_vector(t_s, y);
         let at = self.conditions(&s)?;
-        let (u, v) =
-            self.setup
-                .wind
-                .perturb(s.lat_deg, s.lon_deg, at.air.wind_east_mps, at.air.wind_north_mps);
+        let (u, v) = self.setup.wind.perturb(
+            s.lat_deg,
+            s.lon_deg,
+            at.air.wind_east_mps,
+            at.air.wind_north_mps,
+        );
         let rates = self.model.rates(&s, &at);
         let r = R_EARTH + s.alt_m;
         let dlat = (v / r).to_degrees();
@@ -213,6 +218,8 @@ enum StageEnd {
     LeftCoverage(TrackPoint),
     /// The maximum duration was reached at this point.
     MaxTime(TrackPoint),
+    /// The stage's first point is outside the weather.
+    StartUncovered,
 }
 
 fn run_stage(
@@ -222,31 +229,14 @@ fn run_stage(
     start: FlightState,
     observer: &mut dyn FnMut(&TrackPoint),
     emit_start: bool,
-) -> Result<StageEnd, TrackPoint> {
+) -> StageEnd {
     let stepper = Stepper { setup, model };
     let h = setup.time_step_s;
     let mut t = start.t_s;
     let mut y = to_vector(&start);
-    let mut e0 = match stepper.eval(t, &y) {
-        Ok(e) => e,
-        Err(OutOfCoverage) => {
-            // Only reachable if the start point itself is uncovered: the caller checks the launch.
-            return Err(TrackPoint {
-                state: start,
-                point: PathPoint {
-                    time_unix_s: setup.launch_unix_s + start.t_s,
-                    lat_deg: start.lat_deg,
-                    lon_deg: start.lon_deg,
-                    alt_m: start.alt_m,
-                    pressure_pa: f64::NAN,
-                    terrain_m: f64::NAN,
-                },
-                phase,
-                vertical_speed_mps: 0.0,
-                air_temperature_k: f64::NAN,
-                radius_m: 0.0,
-            });
-        }
+    let Ok(mut e0) = stepper.eval(t, &y) else {
+        // Only reachable if the start point itself is uncovered.
+        return StageEnd::StartUncovered;
     };
     let mut p0 = stepper.track(from_vector(t, &y), &e0, phase);
     if emit_start {
@@ -254,19 +244,19 @@ fn run_stage(
     }
     let mut g0 = event_value(model, phase, &p0.state, &e0.at);
     if g0 >= 0.0 {
-        return Ok(StageEnd::Event(p0));
+        return StageEnd::Event(p0);
     }
     loop {
         if t >= setup.max_duration_s {
-            return Ok(StageEnd::MaxTime(p0));
+            return StageEnd::MaxTime(p0);
         }
         let y1 = match stepper.step(t, &y, &e0.dy, h) {
             Ok(v) => v,
-            Err(OutOfCoverage) => return Ok(StageEnd::LeftCoverage(p0)),
+            Err(OutOfCoverage) => return StageEnd::LeftCoverage(p0),
         };
         let e1 = match stepper.eval(t + h, &y1) {
             Ok(e) => e,
-            Err(OutOfCoverage) => return Ok(StageEnd::LeftCoverage(p0)),
+            Err(OutOfCoverage) => return StageEnd::LeftCoverage(p0),
         };
         let s1 = from_vector(t + h, &y1);
         let g1 = event_value(model, phase, &s1, &e1.at);
@@ -310,7 +300,7 @@ fn run_stage(
             let se = from_vector(t + theta * h, &ye);
             let pe = stepper.track(se, &ee, phase);
             observer(&pe);
-            return Ok(StageEnd::Event(pe));
+            return StageEnd::Event(pe);
         }
         let p1 = stepper.track(s1, &e1, phase);
         observer(&p1);
@@ -339,7 +329,7 @@ pub fn fly(
         }
         observer(p);
     };
-    let ascent_end = run_stage(setup, ascent, Phase::Ascent, start, &mut first, true).ok()?;
+    let ascent_end = run_stage(setup, ascent, Phase::Ascent, start, &mut first, true);
     let launch = launch?;
     let burst = match ascent_end {
         StageEnd::Event(p) => p,
@@ -359,15 +349,14 @@ pub fn fly(
                 end: p,
             });
         }
+        StageEnd::StartUncovered => return None,
     };
-    let descent_end = match run_stage(setup, descent, Phase::Descent, burst.state, observer, false) {
-        Ok(end) => end,
-        Err(p) => StageEnd::LeftCoverage(p),
-    };
+    let descent_end = run_stage(setup, descent, Phase::Descent, burst.state, observer, false);
     let (status, end) = match descent_end {
         StageEnd::Event(p) => (FlightStatus::Landed, p),
         StageEnd::LeftCoverage(p) => (FlightStatus::LeftCoverage, p),
         StageEnd::MaxTime(p) => (FlightStatus::MaxTime, p),
+        StageEnd::StartUncovered => (FlightStatus::LeftCoverage, burst),
     };
     Some(FlightResult {
         status,

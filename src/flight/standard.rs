@@ -138,12 +138,24 @@ mod tests {
         let r = fly_standard(&w, 7.0, &mut points);
         assert_eq!(r.status, FlightStatus::Landed);
         let burst = r.burst.unwrap();
-        assert!((burst.state.alt_m - 30_000.0).abs() < 1e-3, "{}", burst.state.alt_m);
-        assert!((burst.state.t_s - 6000.0).abs() < 1e-3, "{}", burst.state.t_s);
+        assert!(
+            (burst.state.alt_m - 30_000.0).abs() < 1e-3,
+            "{}",
+            burst.state.alt_m
+        );
+        assert!(
+            (burst.state.t_s - 6000.0).abs() < 1e-3,
+            "{}",
+            burst.state.t_s
+        );
         assert!(r.end.state.alt_m.abs() < 1e-3, "{}", r.end.state.alt_m);
         // The landing time and place known by hand: x = 10 m/s × total time on the equator.
         let t_total = 6000.0 + descent_time(30_000.0, 5.0);
-        assert!((r.end.state.t_s - t_total).abs() < 1.0, "{} vs {t_total}", r.end.state.t_s);
+        assert!(
+            (r.end.state.t_s - t_total).abs() < 1.0,
+            "{} vs {t_total}",
+            r.end.state.t_s
+        );
         // dλ/dt = u/(R + h): integrate the altitude-dependent radius exactly enough by using the
         // recorded altitude profile; bound it between R and R + 30 km.
         let x_lo = 10.0 * t_total / (R_EARTH + 30_000.0);

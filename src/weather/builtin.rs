@@ -56,7 +56,7 @@ impl Weather for BuiltinWeather {
         _lon_deg: f64,
         alt_m: f64,
     ) -> Result<AirState, OutOfCoverage> {
-        if !(alt_m <= TOP_M && alt_m >= -1_000.0) {
+        if !(-1_000.0..=TOP_M).contains(&alt_m) {
             return Err(OutOfCoverage);
         }
         let s = standard_at(alt_m);

@@ -147,7 +147,7 @@ impl Weather for Sounding {
     fn air(&self, _t: f64, _lat: f64, _lon: f64, alt_m: f64) -> Result<AirState, OutOfCoverage> {
         let first = self.levels[0];
         let last = self.levels[self.levels.len() - 1];
-        if !(alt_m <= last.alt_m) || alt_m < first.alt_m - BELOW_MARGIN_M {
+        if alt_m.is_nan() || alt_m > last.alt_m || alt_m < first.alt_m - BELOW_MARGIN_M {
             return Err(OutOfCoverage);
         }
         let (t_k, ln_p, u, v) = if alt_m < first.alt_m {

@@ -1,0 +1,546 @@
+//! The pipeline of `assess` and `simulate`, callable without the command line: load the weather a
+//! plan names, check the launch is covered, build the profile's models, run the ensemble against
+//! the zones, tally, decide, and write the outputs atomically.
+
+use std::path::{Path, PathBuf};
+
+use serde::Serialize;
+
+use crate::ensemble::{
+    self, EnsembleSpec, LaunchSite, MemberDraw, MemberOutcome, ProfileModels, StandardModels,
+    ZoneChecker, ZoneSink,
+};
+use crate::error::{Error, Result};
+use crate::flight::integrator::{FlightResult, TrackPoint};
+use crate::flight::{PathPoint, VerticalModel};
+use crate::geofence::{ZoneIndex, ZoneSet, ZoneTracker};
+use crate::outcome::{
+    Decision, Distribution, EventEstimate, EventPoint, FlightStatus, LandingDispersion, ZoneEntry,
+    ZoneKind, ZoneSummary,
+};
+use crate::output::{event_point, rfc3339};
+use crate::physics::balloon::PhysicalBalloon;
+use crate::physics::descent::{ParachuteDescent, ballistic_coefficient_from_sea_level_rate};
+use crate::plan::{DescentSpec, FlightPlan, Profile, WeatherSpec};
+use crate::weather::builtin::BuiltinWeather;
+use crate::weather::cube::CropRegion;
+use crate::weather::sounding::Sounding;
+use crate::weather::{Weather, WeatherInfo};
+
+/// The warning every output made on synthetic weather carries.
+pub const SYNTHETIC_WARNING: &str = "synthetic weather — not valid for a flight decision";
+
+/// The note every assessment carries about what its intervals mean.
+pub const INTERVAL_NOTE: &str = "intervals and bounds cover Monte Carlo sampling error only, not errors of the forecast or the model beyond the configured uncertainty";
+
+/// Members whose paths are kept for the map.
+pub const SAMPLE_PATHS: u64 = 100;
+
+/// Load the weather a plan names, or the files given on the command line instead.
+pub fn load_weather(plan: &FlightPlan, override_files: &[PathBuf]) -> Result<Box<dyn Weather>> {
+    let spec = if override_files.is_empty() {
+        plan.weather.clone()
+    } else if override_files.len() == 1
+        && override_files[0]
+            .extension()
+            .is_some_and(|e| e.eq_ignore_ascii_case("csv"))
+    {
+        WeatherSpec::Sounding(override_files[0].clone())
+    } else {
+        WeatherSpec::Grib(override_files.to_vec())
+    };
+    let flat_terrain = plan.launch.altitude_m.unwrap_or(0.0);
+    Ok(match spec {
+        WeatherSpec::Builtin(name) => Box::new(BuiltinWeather::new(&name, flat_terrain).ok_or_else(
+            || {
+                Error::input(
+                    plan.path.display(),
+                    "weather.builtin",
+                    format!(
+                        "`{name}` is not a built-in profile: use one of {}",
+                        crate::weather::builtin::PROFILES.join(", ")
+                    ),
+                )
+            },
+        )?),
+        WeatherSpec::Sounding(path) => Box::new(Sounding::load(&path, flat_terrain)?),
+        WeatherSpec::Grib(paths) => {
+            let crop = CropRegion::around_launch(
+                plan.launch.latitude_deg,
+                plan.launch.longitude_deg,
+                plan.launch.time_unix_s(),
+                plan.flight.max_duration_s + 4.0 * plan.uncertainty.launch_time_s,
+            );
+            Box::new(crate::weather::grib::load_gfs(&paths, Some(&crop), None)?)
+        }
+    })
+}
+
+/// Refuse a launch the weather does not cover, saying what it covers.
+pub fn check_launch(plan: &FlightPlan, weather: &dyn Weather) -> Result<()> {
+    let l = &plan.launch;
+    let t = l.time_unix_s();
+    let info = weather.info();
+    let c = info.coverage;
+    let covered = weather
+        .surface(t, l.latitude_deg, l.longitude_deg)
+        .ok()
+        .and_then(|s| {
+            let alt = l.altitude_m.unwrap_or(s.terrain_m);
+            weather.air(t, l.latitude_deg, l.longitude_deg, alt).ok()
+        })
+        .is_some();
+    if covered {
+        return Ok(());
+    }
+    let when = if c.time_start_unix_s.is_finite() {
+        format!(
+            ", {} to {}",
+            rfc3339(c.time_start_unix_s),
+            rfc3339(c.time_end_unix_s)
+        )
+    } else {
+        String::new()
+    };
+    Err(Error::input(
+        plan.path.display(),
+        "launch",
+        format!(
+            "the launch ({}, {:.4}°N {:.4}°E) is outside the weather, which covers {}..{}°N, {}..{}°E{when} ({})",
+            rfc3339(t),
+            l.latitude_deg,
+            l.longitude_deg,
+            c.lat_min_deg,
+            c.lat_max_deg,
+            c.lon_min_deg,
+            c.lon_max_deg,
+            info.description
+        ),
+    ))
+}
+
+/// The physical profile's models: the paper's balloon, the ballistic descent.
+struct PhysicalModels {
+    balloon: PhysicalBalloon,
+    ballistic_coefficient_m2_per_kg: f64,
+}
+
+impl ProfileModels for PhysicalModels {
+    fn ascent(&self, d: &MemberDraw) -> Box<dyn VerticalModel> {
+        Box::new(self.balloon.ascent(&crate::physics::ascent::AscentDraw {
+            gas_mass_factor: d.gas_mass_factor,
+            drag_scale: d.drag_scale,
+            burst_diameter_m: self.balloon.nominal_burst_diameter_m() * d.burst_diameter_factor,
+        }))
+    }
+
+    fn descent(&self, d: &MemberDraw) -> Box<dyn VerticalModel> {
+        Box::new(ParachuteDescent {
+            ballistic_coefficient_m2_per_kg: self.ballistic_coefficient_m2_per_kg
+                * d.ballistic_coefficient_factor,
+        })
+    }
+}
+
+/// The models of a plan's profile, and a one-line description of the vehicle.
+pub fn profile_models(
+    plan: &FlightPlan,
+    weather: &dyn Weather,
+) -> Result<(Box<dyn ProfileModels>, String)> {
+    let sea_level_bc = |rate: f64| ballistic_coefficient_from_sea_level_rate(rate);
+    match plan.flight.profile {
+        Profile::Standard => {
+            let descent_rate_mps = match (plan.flight.descent_rate_mps, plan.descent) {
+                (Some(r), _) => r,
+                (None, Some(DescentSpec::SeaLevelRate { mps })) => mps,
+                (None, Some(DescentSpec::BallisticCoefficient { m2_per_kg })) => {
+                    crate::physics::descent::descent_speed_mps(m2_per_kg, crate::atmosphere::RHO0)
+                }
+                (None, None) => {
+                    return Err(Error::input(
+                        plan.path.display(),
+                        "flight.descent_rate",
+                        "the standard profile needs a descent rate",
+                    ));
+                }
+            };
+            let m = StandardModels {
+                ascent_rate_mps: plan.flight.ascent_rate_mps.unwrap_or(5.0),
+                burst_altitude_m: plan.flight.burst_altitude_m.unwrap_or(30_000.0),
+                descent_rate_mps,
+            };
+            let text = format!(
+                "standard profile: ascent {} m/s, burst at {} m, descent {} m/s at sea level",
+                m.ascent_rate_mps, m.burst_altitude_m, m.descent_rate_mps
+            );
+            Ok((Box::new(m), text))
+        }
+        Profile::Physical => {
+            let l = &plan.launch;
+            let t = l.time_unix_s();
+            let terrain = weather
+                .surface(t, l.latitude_deg, l.longitude_deg)
+                .map(|s| s.terrain_m)
+                .unwrap_or(0.0);
+            let air = weather
+                .air(t, l.latitude_deg, l.longitude_deg, l.altitude_m.unwrap_or(terrain))
+                .map_err(|_| Error::input(plan.path.display(), "launch", "outside the weather"))?;
+            let balloon = PhysicalBalloon::from_plan(plan, &air)?;
+            let bc = match plan.descent {
+                Some(DescentSpec::SeaLevelRate { mps }) => sea_level_bc(mps),
+                Some(DescentSpec::BallisticCoefficient { m2_per_kg }) => m2_per_kg,
+                None => {
+                    return Err(Error::input(
+                        plan.path.display(),
+                        "parachute",
+                        "the physical profile needs a descent rate or ballistic coefficient",
+                    ));
+                }
+            };
+            let text = format!(
+                "physical profile: {}; descent BC {:.4} m²/kg",
+                balloon.describe(),
+                bc
+            );
+            Ok((
+                Box::new(PhysicalModels {
+                    balloon,
+                    ballistic_coefficient_m2_per_kg: bc,
+                }),
+                text,
+            ))
+        }
+    }
+}
+
+/// The geofence's per-member tracker behind the ensemble's sink.
+struct TrackerSink<'a>(ZoneTracker<'a>);
+
+impl ZoneSink for TrackerSink<'_> {
+    fn segment(&mut self, a: &PathPoint, b: &PathPoint) {
+        self.0.segment(a, b);
+    }
+    fn landing(&mut self, p: &PathPoint) {
+        self.0.landing(p);
+    }
+    fn finish(self: Box<Self>) -> (Vec<ZoneEntry>, Vec<usize>) {
+        let e = self.0.finish();
+        (e.entries, e.landed_in)
+    }
+}
+
+impl ZoneChecker for ZoneIndex {
+    fn tracker(&self) -> Box<dyn ZoneSink + '_> {
+        Box::new(TrackerSink(ZoneIndex::tracker(self)))
+    }
+}
+
+/// Mergeable counts of an ensemble: what shards add up.
+#[derive(Clone, Debug, Default, PartialEq, Eq, Serialize)]
+pub struct Tally {
+    pub members: u64,
+    pub landed: u64,
+    pub left_coverage: u64,
+    pub max_time: u64,
+    /// Per zone: members that entered it.
+    pub entries: Vec<u64>,
+    /// Per zone: members that landed in it.
+    pub landings: Vec<u64>,
+    /// Members that entered at least one restricted airspace.
+    pub any_restricted: u64,
+}
+
+impl Tally {
+    pub fn new(zones: usize) -> Tally {
+        Tally {
+            entries: vec![0; zones],
+            landings: vec![0; zones],
+            ..Tally::default()
+        }
+    }
+
+    pub fn unknown(&self) -> u64 {
+        self.left_coverage + self.max_time
+    }
+
+    pub fn add(&mut self, o: &MemberOutcome, kinds: &[ZoneKind]) {
+        self.members += 1;
+        match o.status {
+            FlightStatus::Landed => self.landed += 1,
+            FlightStatus::LeftCoverage => self.left_coverage += 1,
+            FlightStatus::MaxTime => self.max_time += 1,
+        }
+        for e in &o.entries {
+            if let Some(c) = self.entries.get_mut(e.zone) {
+                *c += 1;
+            }
+        }
+        for &z in &o.landed_in {
+            if let Some(c) = self.landings.get_mut(z) {
+                *c += 1;
+            }
+        }
+        if o
+            .entries
+            .iter()
+            .any(|e| kinds.get(e.zone) == Some(&ZoneKind::RestrictedAirspace))
+        {
+            self.any_restricted += 1;
+        }
+    }
+}
+
+/// How the members ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+pub struct StatusCounts {
+    pub landed: u64,
+    pub left_coverage: u64,
+    pub max_time: u64,
+}
+
+/// The nominal flight's `summary.json` (the `simulate` contract).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct FlightSummary {
+    pub status: FlightStatus,
+    pub launch: EventPoint,
+    pub burst: Option<EventPoint>,
+    pub landing: EventPoint,
+    pub flight_time_s: f64,
+}
+
+impl FlightSummary {
+    pub fn of(r: &FlightResult) -> FlightSummary {
+        let t0 = r.launch.point.time_unix_s;
+        FlightSummary {
+            status: r.status,
+            launch: event_point(&r.launch.point, t0),
+            burst: r.burst.map(|b| event_point(&b.point, t0)),
+            landing: event_point(&r.end.point, t0),
+            flight_time_s: crate::output::round_to(r.end.point.time_unix_s - t0, 3),
+        }
+    }
+}
+
+/// The files an assessment read, for provenance.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Inputs {
+    pub plan: String,
+    pub zones: Vec<String>,
+    pub weather: Vec<String>,
+}
+
+/// `summary.json` of `assess` (DESIGN.md's contract plus what an auditor needs).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Summary {
+    pub decision: Decision,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub warning: Option<String>,
+    pub members: u64,
+    pub unknown: u64,
+    pub seed: u64,
+    pub confidence: f64,
+    /// α/m: the one-sided level of each zone's bound (Bonferroni over the m zones).
+    pub alpha_per_zone: f64,
+    pub status: StatusCounts,
+    pub zones: Vec<ZoneSummary>,
+    /// Members that entered any restricted airspace.
+    pub any_restricted: EventEstimate,
+    /// For an INCONCLUSIVE result: roughly how many members would decide it.
+    pub members_to_decide: Option<u64>,
+    pub landing: Option<LandingDispersion>,
+    pub burst_altitude: Option<Distribution>,
+    pub flight_time: Option<Distribution>,
+    pub nominal: Option<FlightSummary>,
+    pub profile: String,
+    pub weather: WeatherInfo,
+    pub inputs: Inputs,
+    pub note: String,
+    pub version: String,
+}
+
+/// Settings of one assessment beyond the plan.
+#[derive(Clone, Debug, Default)]
+pub struct AssessSettings {
+    pub members: Option<u64>,
+    pub seed: Option<u64>,
+    pub confidence: Option<f64>,
+    pub threads: Option<usize>,
+}
+
+/// Everything an assessment produced.
+pub struct Assessment {
+    pub summary: Summary,
+    pub tally: Tally,
+    pub outcomes: Vec<MemberOutcome>,
+    pub nominal_track: Vec<TrackPoint>,
+    pub zone_ids: Vec<String>,
+}
+
+/// The zone-level facts the decision needs.
+pub fn zone_thresholds(zones: &ZoneSet, default_threshold: f64) -> Vec<f64> {
+    zones
+        .zones
+        .iter()
+        .map(|z| z.threshold.unwrap_or(default_threshold))
+        .collect()
+}
+
+/// Run an assessment.
+pub fn assess(
+    plan: &FlightPlan,
+    weather: &dyn Weather,
+    zones: &ZoneSet,
+    index: &ZoneIndex,
+    settings: &AssessSettings,
+    progress: &(dyn Fn(u64) + Sync),
+) -> Result<Assessment> {
+    check_launch(plan, weather)?;
+    let (models, profile) = profile_models(plan, weather)?;
+    let members = settings.members.unwrap_or(plan.members);
+    let seed = settings.seed.unwrap_or(plan.seed);
+    let confidence = settings.confidence.unwrap_or(plan.confidence);
+    let spec = EnsembleSpec {
+        weather,
+        models: models.as_ref(),
+        zones: index,
+        uncertainty: &plan.uncertainty,
+        seed,
+        launch: launch_site(plan),
+        time_step_s: plan.flight.time_step_s,
+        max_duration_s: plan.flight.max_duration_s,
+        keep_paths_below: SAMPLE_PATHS,
+        keep_every_s: 30.0,
+    };
+    let ids: Vec<u64> = (0..members).collect();
+    let outcomes = ensemble::run(&spec, &ids, settings.threads, progress)?;
+    let nominal = ensemble::nominal_track(&spec);
+    let kinds: Vec<ZoneKind> = zones.zones.iter().map(|z| z.kind).collect();
+    let mut tally = Tally::new(zones.zones.len());
+    for o in &outcomes {
+        tally.add(o, &kinds);
+    }
+    let summary = summarize(
+        plan,
+        weather,
+        zones,
+        &tally,
+        &outcomes,
+        nominal.as_ref().map(|n| &n.0),
+        seed,
+        confidence,
+        profile,
+    );
+    Ok(Assessment {
+        summary,
+        tally,
+        outcomes,
+        nominal_track: nominal.map(|n| n.1).unwrap_or_default(),
+        zone_ids: zones.zones.iter().map(|z| z.id.clone()).collect(),
+    })
+}
+
+/// The plan's launch as the ensemble takes it.
+pub fn launch_site(plan: &FlightPlan) -> LaunchSite {
+    LaunchSite {
+        time_unix_s: plan.launch.time_unix_s(),
+        lat_deg: plan.launch.latitude_deg,
+        lon_deg: plan.launch.longitude_deg,
+        alt_m: plan.launch.altitude_m,
+    }
+}
+
+#[allow(clippy::too_many_arguments)]
+fn summarize(
+    plan: &FlightPlan,
+    weather: &dyn Weather,
+    zones: &ZoneSet,
+    tally: &Tally,
+    outcomes: &[MemberOutcome],
+    nominal: Option<&FlightResult>,
+    seed: u64,
+    confidence: f64,
+    profile: String,
+) -> Summary {
+    let thresholds = zone_thresholds(zones, plan.default_threshold);
+    let decided = crate::stats::decide_zones(
+        &zones
+            .zones
+            .iter()
+            .zip(&thresholds)
+            .enumerate()
+            .map(|(i, (z, &threshold))| crate::stats::ZoneTally {
+                threshold,
+                kind: z.kind,
+                entries: tally.entries[i],
+                landings: tally.landings[i],
+            })
+            .collect::<Vec<_>>(),
+        tally.members,
+        tally.unknown(),
+        tally.any_restricted,
+        confidence,
+    );
+    let zone_summaries = zones
+        .zones
+        .iter()
+        .zip(&thresholds)
+        .zip(&decided.zones)
+        .map(|((z, &threshold), d)| ZoneSummary {
+            id: z.id.clone(),
+            name: z.name.clone(),
+            kind: z.kind,
+            threshold,
+            entry: d.entry,
+            landing: d.landing,
+            bound: d.bound,
+            lower_bound: d.lower_bound,
+            decision: d.decision,
+        })
+        .collect();
+    let landed: Vec<&MemberOutcome> = outcomes
+        .iter()
+        .filter(|o| o.status == FlightStatus::Landed)
+        .collect();
+    let landings: Vec<(f64, f64)> = landed.iter().map(|o| (o.end.lat_deg, o.end.lon_deg)).collect();
+    let bursts: Vec<f64> = outcomes.iter().filter_map(|o| o.burst.map(|b| b.alt_m)).collect();
+    let times: Vec<f64> = landed
+        .iter()
+        .map(|o| o.end.time_unix_s - o.launch.time_unix_s)
+        .collect();
+    let info = weather.info();
+    Summary {
+        decision: decided.decision,
+        warning: info.synthetic.then(|| SYNTHETIC_WARNING.to_string()),
+        members: tally.members,
+        unknown: tally.unknown(),
+        seed,
+        confidence,
+        alpha_per_zone: decided.alpha_per_zone,
+        status: StatusCounts {
+            landed: tally.landed,
+            left_coverage: tally.left_coverage,
+            max_time: tally.max_time,
+        },
+        zones: zone_summaries,
+        any_restricted: decided.any_restricted,
+        members_to_decide: decided.members_to_decide,
+        landing: (!landings.is_empty()).then(|| crate::stats::landing_dispersion(&landings)),
+        burst_altitude: (!bursts.is_empty()).then(|| crate::stats::distribution(&bursts)),
+        flight_time: (!times.is_empty()).then(|| crate::stats::distribution(&times)),
+        nominal: nominal.map(FlightSummary::of),
+        profile,
+        inputs: Inputs {
+            plan: plan.path.display().to_string(),
+            zones: zones.files.iter().map(|f| f.display().to_string()).collect(),
+            weather: info.files.clone(),
+        },
+        weather: info,
+        note: INTERVAL_NOTE.to_string(),
+        version: crate::VERSION.to_string(),
+    }
+}
+
+/// Path of a plan-relative output, for messages.
+pub fn display(p: &Path) -> String {
+    p.display().to_string()
+}

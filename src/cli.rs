@@ -1,0 +1,131 @@
+//! Every flag of the command line, defined once with its help text (the contract of DESIGN.md).
+
+use std::path::PathBuf;
+
+use clap::{Args, Parser, Subcommand, ValueEnum};
+
+#[derive(Parser, Debug)]
+#[command(
+    name = "habrisk",
+    version,
+    about = "How likely is a high-altitude balloon flight to enter restricted airspace or land in a no-landing zone — and is that low enough to fly?",
+    long_about = None
+)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+pub enum Command {
+    /// Run the Monte Carlo assessment and write the GO / NO-GO / INCONCLUSIVE report.
+    /// Exit codes: 0 GO, 3 NO-GO, 4 INCONCLUSIVE, 2 bad input, 1 internal error.
+    Assess(AssessArgs),
+    /// Fly the nominal flight (no uncertainty) and write its trajectory.
+    Simulate(SimulateArgs),
+    /// Validate, list and import zone files.
+    #[command(subcommand)]
+    Zones(ZonesCommand),
+    /// Inspect weather files.
+    #[command(subcommand)]
+    Weather(WeatherCommand),
+    /// List the built-in balloon table.
+    Balloons {
+        /// Print JSON instead of a table.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Re-run an assessment from its manifest.json and confirm every output's hash.
+    Verify {
+        /// The output folder of an earlier `assess`.
+        dir: PathBuf,
+    },
+}
+
+#[derive(Args, Debug)]
+pub struct AssessArgs {
+    /// The flight plan (TOML).
+    pub plan: PathBuf,
+    /// Zone files or folders (GeoJSON); repeatable. Default: the shipped `zones/` folder.
+    #[arg(long = "zones", value_name = "PATH")]
+    pub zones: Vec<PathBuf>,
+    /// Weather files instead of the plan's: GFS GRIB2 files, or one sounding .csv; repeatable.
+    #[arg(long = "weather", value_name = "FILE")]
+    pub weather: Vec<PathBuf>,
+    /// Number of members (overrides [ensemble] members).
+    #[arg(long)]
+    pub members: Option<u64>,
+    /// Random seed (overrides [ensemble] seed).
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// Output folder; refused if it exists, unless --force.
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Replace an existing output folder.
+    #[arg(long)]
+    pub force: bool,
+    /// Confidence level of intervals and the decision (overrides [decision] confidence).
+    #[arg(long)]
+    pub confidence: Option<f64>,
+    /// Worker threads (default: all cores; RAYON_NUM_THREADS is respected).
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// Report text blocks (operator, organization, compliance statement); default
+    /// templates/report.toml.
+    #[arg(long, value_name = "FILE")]
+    pub template: Option<PathBuf>,
+    /// A GeoJSON basemap drawn under the map (e.g. Natural Earth coastlines).
+    #[arg(long, value_name = "FILE")]
+    pub basemap: Option<PathBuf>,
+    /// Print the summary as JSON on stdout instead of the table.
+    #[arg(long)]
+    pub json: bool,
+}
+
+#[derive(Args, Debug)]
+pub struct SimulateArgs {
+    /// The flight plan (TOML).
+    pub plan: PathBuf,
+    /// Weather files instead of the plan's; repeatable.
+    #[arg(long = "weather", value_name = "FILE")]
+    pub weather: Vec<PathBuf>,
+    /// Output folder; refused if it exists, unless --force.
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Replace an existing output folder.
+    #[arg(long)]
+    pub force: bool,
+    /// Print the summary as JSON on stdout.
+    #[arg(long)]
+    pub json: bool,
+}
+
+#[derive(Subcommand, Debug)]
+pub enum ZonesCommand {
+    /// Validate zone files, then list every zone with kind, limits, area, active times, threshold.
+    Check {
+        #[arg(required = true)]
+        paths: Vec<PathBuf>,
+    },
+    /// Convert OpenAir or FAA airspace into habrisk's GeoJSON schema (to stdout).
+    Import {
+        #[arg(long, value_enum)]
+        from: ImportFrom,
+        file: PathBuf,
+    },
+}
+
+#[derive(ValueEnum, Clone, Copy, Debug)]
+pub enum ImportFrom {
+    Openair,
+    Faa,
+}
+
+#[derive(Subcommand, Debug)]
+pub enum WeatherCommand {
+    /// Run, fields, levels, valid times, grid and coverage of GRIB2 files, and what is missing.
+    Info {
+        #[arg(required = true)]
+        files: Vec<PathBuf>,
+    },
+}
