@@ -154,8 +154,33 @@ pub fn nominal_track(
     Some((r, points))
 }
 
+/// A point rounded to the precision `members.csv` prints (1 ms, 1e-6°, 1 cm), so that every
+/// statistic computed from outcomes can be recomputed exactly from the CSV (e.g. when shards are
+/// merged).
+pub fn rounded(p: PathPoint) -> PathPoint {
+    use crate::output::round_to;
+    PathPoint {
+        time_unix_s: round_to(p.time_unix_s, 3),
+        lat_deg: round_to(p.lat_deg, 6),
+        lon_deg: round_to(p.lon_deg, 6),
+        alt_m: round_to(p.alt_m, 2),
+        ..p
+    }
+}
+
 /// Run member `member`.
 pub fn run_member(spec: &EnsembleSpec, member: u64) -> MemberOutcome {
+    let mut o = run_member_exact(spec, member);
+    o.launch = rounded(o.launch);
+    o.burst = o.burst.map(rounded);
+    o.end = rounded(o.end);
+    for e in &mut o.entries {
+        e.time_unix_s = crate::output::round_to(e.time_unix_s, 3);
+    }
+    o
+}
+
+fn run_member_exact(spec: &EnsembleSpec, member: u64) -> MemberOutcome {
     let draw = MemberDraw::draw(spec.uncertainty, spec.seed, member);
     let u = spec.uncertainty;
     let (sd_dir, sd_speed) = if u.enabled {
