@@ -1,1 +1,25 @@
-//! placeholder, filled in by its owner
+//! The report writers of an assessment, fed by plain data ([`ReportData`]): `report.pdf`
+//! ([`render_pdf`]), `paths.kml` ([`paths_kml`]), `landings.geojson` ([`landings_geojson`]),
+//! `manifest.json` and its checks ([`manifest`]), and the atomic output folder ([`OutputDir`]).
+//! Nothing here runs the ensemble or computes a decision.
+
+pub mod geojson;
+pub mod kml;
+pub mod manifest;
+pub mod map;
+pub mod model;
+pub mod output;
+pub mod pdf;
+
+pub use geojson::landings_geojson;
+pub use kml::paths_kml;
+pub use manifest::{
+    FileHash, Manifest, Problem, VerifyProblem, compare_outputs, sha256_file, verify_outputs,
+    write_manifest,
+};
+pub use map::load_basemap;
+pub use model::{
+    LandingPoint, PathSample, PrelaunchNotice, Provenance, ReportData, TemplateTexts, ZoneOutline,
+};
+pub use output::OutputDir;
+pub use pdf::render_pdf;

@@ -1,0 +1,161 @@
+//! `paths.kml` for Google Earth: nominal path, sample paths, landing points and zones. Coordinates
+//! are written with a fixed number of decimals so the same data gives the same bytes.
+
+use std::fmt::Write;
+
+use crate::outcome::{FlightStatus, ZoneKind};
+use crate::report::model::{PathSample, ReportData};
+
+/// XML text escape (the five predefined entities of XML 1.0 §4.6).
+fn esc(s: &str) -> String {
+    let mut o = String::with_capacity(s.len());
+    for c in s.chars() {
+        match c {
+            '&' => o.push_str("&amp;"),
+            '<' => o.push_str("&lt;"),
+            '>' => o.push_str("&gt;"),
+            '"' => o.push_str("&quot;"),
+            '\'' => o.push_str("&apos;"),
+            c if (c as u32) < 0x20 && c != '\n' && c != '\t' && c != '\r' => o.push(' '),
+            c => o.push(c),
+        }
+    }
+    o
+}
+
+fn coords_of_path(path: &[PathSample]) -> String {
+    let mut s = String::new();
+    for p in path {
+        let _ = write!(s, "{:.6},{:.6},{:.1} ", p.lon, p.lat, p.alt_m);
+    }
+    s.trim_end().to_string()
+}
+
+fn ring_coords(ring: &geo::LineString<f64>) -> String {
+    let mut s = String::new();
+    for c in ring.coords() {
+        let _ = write!(s, "{:.6},{:.6},0 ", c.x, c.y);
+    }
+    s.trim_end().to_string()
+}
+
+/// KML 2.2 document of the assessment.
+pub fn paths_kml(data: &ReportData) -> String {
+    let mut k = String::new();
+    k.push_str("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
+    k.push_str("<kml xmlns=\"http://www.opengis.net/kml/2.2\">\n<Document>\n");
+    let _ = writeln!(k, "<name>{}</name>", esc(&data.title));
+    let _ = writeln!(
+        k,
+        "<description>{} — {} members, seed {}{}</description>",
+        data.decision.as_str(),
+        data.members,
+        data.seed,
+        if data.synthetic_weather {
+            "; synthetic weather — not valid for a flight decision"
+        } else {
+            ""
+        }
+    );
+    // Styles: KML colours are aabbggrr.
+    for (id, line, poly, width) in [
+        ("nominal", "ff000000", "00000000", 3.0),
+        ("sample", "602080ff", "00000000", 1.0),
+        ("restricted", "ff2020d0", "5a3030e0", 2.0),
+        ("no_landing", "ffd06020", "5ae0a040", 2.0),
+    ] {
+        let _ = writeln!(
+            k,
+            "<Style id=\"{id}\"><LineStyle><color>{line}</color><width>{width}</width></LineStyle><PolyStyle><color>{poly}</color></PolyStyle></Style>"
+        );
+    }
+    for (id, colour) in [("landed", "ff00b000"), ("unknown", "ff0080ff")] {
+        let _ = writeln!(
+            k,
+            "<Style id=\"{id}\"><IconStyle><color>{colour}</color><scale>0.5</scale><Icon><href>http://maps.google.com/mapfiles/kml/shapes/shaded_dot.png</href></Icon></IconStyle><LabelStyle><scale>0</scale></LabelStyle></Style>"
+        );
+    }
+
+    k.push_str("<Folder><name>Zones</name>\n");
+    for z in &data.zone_outlines {
+        let style = match z.kind {
+            ZoneKind::RestrictedAirspace => "restricted",
+            ZoneKind::NoLanding => "no_landing",
+        };
+        let _ = write!(
+            k,
+            "<Placemark><name>{}</name><description>{} ({})</description><styleUrl>#{style}</styleUrl><MultiGeometry>",
+            esc(&z.id),
+            esc(&z.name),
+            z.kind.as_str()
+        );
+        for poly in &z.footprint.0 {
+            let _ = write!(
+                k,
+                "<Polygon><tessellate>1</tessellate><outerBoundaryIs><LinearRing><coordinates>{}</coordinates></LinearRing></outerBoundaryIs>",
+                ring_coords(poly.exterior())
+            );
+            for hole in poly.interiors() {
+                let _ = write!(
+                    k,
+                    "<innerBoundaryIs><LinearRing><coordinates>{}</coordinates></LinearRing></innerBoundaryIs>",
+                    ring_coords(hole)
+                );
+            }
+            k.push_str("</Polygon>");
+        }
+        k.push_str("</MultiGeometry></Placemark>\n");
+    }
+    k.push_str("</Folder>\n");
+
+    if !data.nominal_path.is_empty() {
+        let _ = writeln!(
+            k,
+            "<Placemark><name>Nominal flight</name><styleUrl>#nominal</styleUrl><LineString><altitudeMode>absolute</altitudeMode><coordinates>{}</coordinates></LineString></Placemark>",
+            coords_of_path(&data.nominal_path)
+        );
+    }
+
+    k.push_str("<Folder><name>Sample paths</name>\n");
+    for (i, p) in data.sample_paths.iter().enumerate() {
+        if p.is_empty() {
+            continue;
+        }
+        let _ = writeln!(
+            k,
+            "<Placemark><name>sample {i}</name><styleUrl>#sample</styleUrl><LineString><altitudeMode>absolute</altitudeMode><coordinates>{}</coordinates></LineString></Placemark>",
+            coords_of_path(p)
+        );
+    }
+    k.push_str("</Folder>\n");
+
+    let _ = writeln!(
+        k,
+        "<Placemark><name>Launch</name><description>{}</description><Point><coordinates>{:.6},{:.6},{:.1}</coordinates></Point></Placemark>",
+        esc(&data.launch.time),
+        data.launch.lon,
+        data.launch.lat,
+        data.launch.alt
+    );
+
+    k.push_str("<Folder><name>Landings</name>\n");
+    for l in &data.landings {
+        let style = if l.status == FlightStatus::Landed {
+            "landed"
+        } else {
+            "unknown"
+        };
+        let _ = writeln!(
+            k,
+            "<Placemark><name>member {}</name><description>{} {}</description><styleUrl>#{style}</styleUrl><TimeStamp><when>{}</when></TimeStamp><Point><coordinates>{:.6},{:.6},0</coordinates></Point></Placemark>",
+            l.member,
+            l.status.as_str(),
+            esc(&l.time),
+            esc(&l.time),
+            l.lon,
+            l.lat
+        );
+    }
+    k.push_str("</Folder>\n</Document>\n</kml>\n");
+    k
+}

@@ -1,0 +1,473 @@
+//! The map page's geometry, independent of the PDF library: a local equirectangular projection,
+//! the map extent, the landing heat-map raster, graticule and scale-bar steps, and the optional
+//! basemap loader.
+
+use std::path::Path;
+
+use crate::Error;
+use crate::report::model::ReportData;
+
+/// Mean Earth radius, m (IUGG mean radius R1 = 6 371 008.8 m; DESIGN.md uses 6 371 009 m).
+pub const EARTH_RADIUS_M: f64 = 6_371_009.0;
+
+/// Local equirectangular projection about (lat0, lon0) (Snyder 1987, *Map Projections — A
+/// Working Manual*, eqs 12-1 and 12-2 with standard parallel φ0 = lat0):
+/// x = R (λ − λ0) cos φ0, y = R (φ − φ0), angles in radians, x east and y north in metres.
+/// Accurate to well under 1 % across a few hundred kilometres, which is all a balloon map spans.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LocalProjection {
+    pub lat0_deg: f64,
+    pub lon0_deg: f64,
+    cos_lat0: f64,
+}
+
+impl LocalProjection {
+    pub fn new(lat0_deg: f64, lon0_deg: f64) -> Self {
+        LocalProjection {
+            lat0_deg,
+            lon0_deg,
+            cos_lat0: lat0_deg.to_radians().cos(),
+        }
+    }
+
+    /// Longitude difference in −180..180 degrees, so a map across the antimeridian is continuous.
+    fn dlon(&self, lon_deg: f64) -> f64 {
+        (lon_deg - self.lon0_deg + 540.0).rem_euclid(360.0) - 180.0
+    }
+
+    /// (east, north) in metres.
+    pub fn forward(&self, lat_deg: f64, lon_deg: f64) -> (f64, f64) {
+        (
+            EARTH_RADIUS_M * self.dlon(lon_deg).to_radians() * self.cos_lat0,
+            EARTH_RADIUS_M * (lat_deg - self.lat0_deg).to_radians(),
+        )
+    }
+
+    /// (lat, lon) in degrees of (east, north) metres.
+    pub fn inverse(&self, x_m: f64, y_m: f64) -> (f64, f64) {
+        let lat = self.lat0_deg + (y_m / EARTH_RADIUS_M).to_degrees();
+        let lon = self.lon0_deg + (x_m / (EARTH_RADIUS_M * self.cos_lat0)).to_degrees();
+        (lat, lon)
+    }
+}
+
+/// A rectangle in projected metres.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Extent {
+    pub x_min: f64,
+    pub x_max: f64,
+    pub y_min: f64,
+    pub y_max: f64,
+}
+
+impl Extent {
+    pub fn width(&self) -> f64 {
+        self.x_max - self.x_min
+    }
+    pub fn height(&self) -> f64 {
+        self.y_max - self.y_min
+    }
+    fn empty() -> Self {
+        Extent {
+            x_min: f64::INFINITY,
+            x_max: f64::NEG_INFINITY,
+            y_min: f64::INFINITY,
+            y_max: f64::NEG_INFINITY,
+        }
+    }
+    fn add(&mut self, (x, y): (f64, f64)) {
+        if x.is_finite() && y.is_finite() {
+            self.x_min = self.x_min.min(x);
+            self.x_max = self.x_max.max(x);
+            self.y_min = self.y_min.min(y);
+            self.y_max = self.y_max.max(y);
+        }
+    }
+    fn is_empty(&self) -> bool {
+        self.x_min > self.x_max
+    }
+    fn intersects(&self, o: &Extent) -> bool {
+        self.x_min <= o.x_max && o.x_min <= self.x_max && self.y_min <= o.y_max && o.y_min <= self.y_max
+    }
+    fn union(&self, o: &Extent) -> Extent {
+        Extent {
+            x_min: self.x_min.min(o.x_min),
+            x_max: self.x_max.max(o.x_max),
+            y_min: self.y_min.min(o.y_min),
+            y_max: self.y_max.max(o.y_max),
+        }
+    }
+    fn grown(&self, margin: f64) -> Extent {
+        Extent {
+            x_min: self.x_min - margin,
+            x_max: self.x_max + margin,
+            y_min: self.y_min - margin,
+            y_max: self.y_max + margin,
+        }
+    }
+    /// Whether (x, y) lies inside.
+    pub fn contains(&self, x: f64, y: f64) -> bool {
+        x >= self.x_min && x <= self.x_max && y >= self.y_min && y <= self.y_max
+    }
+}
+
+/// The map: its projection and the extent it shows, with the aspect ratio of the frame.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MapView {
+    pub projection: LocalProjection,
+    pub extent: Extent,
+}
+
+/// Smallest half-width of a map, m: a flight that barely moves still gets a readable map.
+const MIN_HALF_SPAN_M: f64 = 5_000.0;
+
+impl MapView {
+    /// Fit the launch, landings and paths, plus the zones near them (whose bounding box touches
+    /// the flight's box grown by half its size), with a 8 % margin, to a frame of aspect
+    /// `width / height`.
+    pub fn fit(data: &ReportData, frame_aspect: f64) -> MapView {
+        let projection = LocalProjection::new(data.launch.lat, data.launch.lon);
+        let mut flight = Extent::empty();
+        flight.add(projection.forward(data.launch.lat, data.launch.lon));
+        for p in data.nominal_path.iter().chain(data.sample_paths.iter().flatten()) {
+            flight.add(projection.forward(p.lat, p.lon));
+        }
+        for l in &data.landings {
+            flight.add(projection.forward(l.lat, l.lon));
+        }
+        if flight.is_empty() {
+            flight.add((0.0, 0.0));
+        }
+        let reach = flight.grown(0.5 * flight.width().max(flight.height()).max(MIN_HALF_SPAN_M));
+        let mut all = flight;
+        for z in &data.zone_outlines {
+            let mut ze = Extent::empty();
+            for poly in &z.footprint.0 {
+                for c in poly.exterior().coords() {
+                    ze.add(projection.forward(c.y, c.x));
+                }
+            }
+            if !ze.is_empty() && ze.intersects(&reach) {
+                // A huge zone (an ADIZ) must not shrink the flight to a dot: clip to `reach`.
+                let clipped = Extent {
+                    x_min: ze.x_min.max(reach.x_min),
+                    x_max: ze.x_max.min(reach.x_max),
+                    y_min: ze.y_min.max(reach.y_min),
+                    y_max: ze.y_max.min(reach.y_max),
+                };
+                all = all.union(&clipped);
+            }
+        }
+        let cx = 0.5 * (all.x_min + all.x_max);
+        let cy = 0.5 * (all.y_min + all.y_max);
+        let mut hw = (0.5 * all.width()).max(MIN_HALF_SPAN_M) * 1.08;
+        let mut hh = (0.5 * all.height()).max(MIN_HALF_SPAN_M) * 1.08;
+        let aspect = if frame_aspect.is_finite() && frame_aspect > 0.0 {
+            frame_aspect
+        } else {
+            1.0
+        };
+        if hw / hh < aspect {
+            hw = hh * aspect;
+        } else {
+            hh = hw / aspect;
+        }
+        MapView {
+            projection,
+            extent: Extent {
+                x_min: cx - hw,
+                x_max: cx + hw,
+                y_min: cy - hh,
+                y_max: cy + hh,
+            },
+        }
+    }
+}
+
+/// A "nice" step (1, 2 or 5 × 10^n) close to `span / target_count`.
+pub fn nice_step(span: f64, target_count: f64) -> f64 {
+    if !(span.is_finite() && span > 0.0 && target_count > 0.0) {
+        return 1.0;
+    }
+    let raw = span / target_count;
+    let mag = 10f64.powf(raw.log10().floor());
+    let f = raw / mag;
+    let n = if f < 1.5 {
+        1.0
+    } else if f < 3.5 {
+        2.0
+    } else if f < 7.5 {
+        5.0
+    } else {
+        10.0
+    };
+    n * mag
+}
+
+/// Graticule step in degrees for a span of `span_deg`, from a fixed ladder of steps that read
+/// well as decimal degrees.
+pub fn graticule_step_deg(span_deg: f64) -> f64 {
+    const STEPS: [f64; 12] = [0.01, 0.02, 0.05, 0.1, 0.2, 0.25, 0.5, 1.0, 2.0, 5.0, 10.0, 20.0];
+    for s in STEPS {
+        if span_deg / s <= 7.0 {
+            return s;
+        }
+    }
+    30.0
+}
+
+/// Scale-bar length, m: the largest 1/2/5 × 10^n not above a quarter of the map width.
+pub fn scale_bar_m(map_width_m: f64) -> f64 {
+    let target = 0.25 * map_width_m;
+    if !(target.is_finite() && target > 0.0) {
+        return 1000.0;
+    }
+    let mag = 10f64.powf(target.log10().floor());
+    let f = target / mag;
+    let n = if f >= 5.0 {
+        5.0
+    } else if f >= 2.0 {
+        2.0
+    } else {
+        1.0
+    };
+    n * mag
+}
+
+/// The landing heat map: members per cell on a `width × height` grid over the extent, lightly
+/// smoothed, as RGB8 rows (row 0 is the north edge) on a white background.
+#[derive(Clone, Debug, PartialEq)]
+pub struct HeatMap {
+    pub width: usize,
+    pub height: usize,
+    pub rgb: Vec<u8>,
+    /// Largest smoothed density, members per cell (the legend's top).
+    pub max_per_cell: f64,
+    /// Cell size, m.
+    pub cell_m: f64,
+}
+
+/// Colour ramp of the heat map for t in 0..1: white → yellow → orange → red → dark red.
+pub fn heat_colour(t: f64) -> [u8; 3] {
+    const STOPS: [(f64, [f64; 3]); 5] = [
+        (0.0, [255.0, 255.0, 255.0]),
+        (0.15, [255.0, 240.0, 150.0]),
+        (0.45, [253.0, 160.0, 60.0]),
+        (0.75, [220.0, 40.0, 30.0]),
+        (1.0, [120.0, 0.0, 20.0]),
+    ];
+    let t = if t.is_finite() { t.clamp(0.0, 1.0) } else { 0.0 };
+    let mut out = [255u8; 3];
+    for w in STOPS.windows(2) {
+        let ((t0, c0), (t1, c1)) = (w[0], w[1]);
+        if t <= t1 {
+            let f = (t - t0) / (t1 - t0);
+            for k in 0..3 {
+                out[k] = (c0[k] + f * (c1[k] - c0[k])).round() as u8;
+            }
+            return out;
+        }
+    }
+    out
+}
+
+impl HeatMap {
+    /// Count `points` (projected metres) into cells of about `cell_m`, smooth with a 3×3
+    /// binomial kernel (weights 1-2-1), and colour by density relative to the maximum. Square
+    /// root scaling keeps sparse tails visible next to a dense core.
+    pub fn build(extent: &Extent, points: &[(f64, f64)], target_cells_across: usize) -> HeatMap {
+        let across = target_cells_across.max(8);
+        let cell_m = (extent.width() / across as f64).max(1.0);
+        let width = across;
+        let height = ((extent.height() / cell_m).ceil() as usize).clamp(1, 4 * across);
+        let mut counts = vec![0f64; width * height];
+        for &(x, y) in points {
+            if !extent.contains(x, y) {
+                continue;
+            }
+            let col = (((x - extent.x_min) / cell_m) as usize).min(width - 1);
+            let row = (((extent.y_max - y) / cell_m) as usize).min(height - 1);
+            counts[row * width + col] += 1.0;
+        }
+        let mut smooth = vec![0f64; width * height];
+        for row in 0..height {
+            for col in 0..width {
+                let mut acc = 0.0;
+                let mut wsum = 0.0;
+                for dr in -1i64..=1 {
+                    for dc in -1i64..=1 {
+                        let r = row as i64 + dr;
+                        let c = col as i64 + dc;
+                        if r < 0 || c < 0 || r >= height as i64 || c >= width as i64 {
+                            continue;
+                        }
+                        let w = ((2 - dr.abs()) * (2 - dc.abs())) as f64;
+                        acc += w * counts[r as usize * width + c as usize];
+                        wsum += w;
+                    }
+                }
+                smooth[row * width + col] = acc / wsum.max(1.0);
+            }
+        }
+        let max = smooth.iter().cloned().fold(0.0, f64::max);
+        let mut rgb = Vec::with_capacity(width * height * 3);
+        for v in &smooth {
+            let t = if max > 0.0 && *v > 0.0 {
+                0.08 + 0.92 * (v / max).sqrt()
+            } else {
+                0.0
+            };
+            rgb.extend_from_slice(&heat_colour(t));
+        }
+        HeatMap {
+            width,
+            height,
+            rgb,
+            max_per_cell: max,
+            cell_m,
+        }
+    }
+}
+
+/// Read a basemap (any GeoJSON: FeatureCollection, Feature or Geometry) as lines in lon/lat:
+/// LineStrings as they are, Polygon rings as closed lines, Points dropped.
+pub fn load_basemap(path: &Path) -> crate::Result<Vec<geo::LineString<f64>>> {
+    let file = path.display().to_string();
+    let text = std::fs::read_to_string(path).map_err(|e| Error::io(&file, e))?;
+    parse_basemap(&text, &file)
+}
+
+/// [`load_basemap`] on text; `file` names it in errors.
+pub fn parse_basemap(text: &str, file: &str) -> crate::Result<Vec<geo::LineString<f64>>> {
+    let gj: geojson::GeoJson = text
+        .parse()
+        .map_err(|e: geojson::Error| Error::input(file, "GeoJSON", e.to_string()))?;
+    let mut out = Vec::new();
+    let mut add = |g: &geojson::Geometry, place: &str| -> crate::Result<()> {
+        let geom: geo::Geometry<f64> = geo::Geometry::try_from(g.clone())
+            .map_err(|e| Error::input(file, place, e.to_string()))?;
+        collect_lines(&geom, &mut out);
+        Ok(())
+    };
+    match &gj {
+        geojson::GeoJson::FeatureCollection(fc) => {
+            for (i, f) in fc.features.iter().enumerate() {
+                if let Some(g) = &f.geometry {
+                    add(g, &format!("feature {i}"))?;
+                }
+            }
+        }
+        geojson::GeoJson::Feature(f) => {
+            if let Some(g) = &f.geometry {
+                add(g, "feature 0")?;
+            }
+        }
+        geojson::GeoJson::Geometry(g) => add(g, "geometry")?,
+    }
+    Ok(out)
+}
+
+fn collect_lines(g: &geo::Geometry<f64>, out: &mut Vec<geo::LineString<f64>>) {
+    use geo::Geometry as G;
+    match g {
+        G::LineString(l) => out.push(l.clone()),
+        G::MultiLineString(m) => out.extend(m.0.iter().cloned()),
+        G::Polygon(p) => {
+            out.push(p.exterior().clone());
+            out.extend(p.interiors().iter().cloned());
+        }
+        G::MultiPolygon(m) => {
+            for p in &m.0 {
+                out.push(p.exterior().clone());
+                out.extend(p.interiors().iter().cloned());
+            }
+        }
+        G::GeometryCollection(c) => {
+            for g in &c.0 {
+                collect_lines(g, out);
+            }
+        }
+        G::Rect(r) => out.push(r.to_polygon().exterior().clone()),
+        G::Triangle(t) => out.push(t.to_polygon().exterior().clone()),
+        G::Line(l) => out.push(geo::LineString::from(vec![l.start, l.end])),
+        G::Point(_) | G::MultiPoint(_) => {}
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn one_degree_of_latitude_is_111_2_km() {
+        // R π / 180 = 6 371 009 × 0.0174533 = 111 195 m.
+        let p = LocalProjection::new(39.0, -77.0);
+        let (x, y) = p.forward(40.0, -77.0);
+        assert!(x.abs() < 1e-6);
+        assert!((y - 111_195.0).abs() < 1.0, "{y}");
+    }
+
+    #[test]
+    fn one_degree_of_longitude_shrinks_with_cos_latitude() {
+        // At 60° N, cos 60° = 0.5: 55 597 m.
+        let p = LocalProjection::new(60.0, 10.0);
+        let (x, _) = p.forward(60.0, 11.0);
+        assert!((x - 55_597.5).abs() < 1.0, "{x}");
+    }
+
+    #[test]
+    fn inverse_undoes_forward_and_antimeridian_is_continuous() {
+        let p = LocalProjection::new(-40.0, 179.5);
+        let (x, y) = p.forward(-40.3, -179.6);
+        assert!(x > 0.0 && x < 120_000.0, "{x}");
+        let (lat, lon) = p.inverse(x, y);
+        assert!((lat + 40.3).abs() < 1e-9);
+        assert!((lon - 180.4).abs() < 1e-9, "{lon}");
+    }
+
+    #[test]
+    fn steps_are_nice() {
+        assert_eq!(nice_step(100.0, 5.0), 20.0);
+        assert_eq!(nice_step(7.0, 7.0), 1.0);
+        assert_eq!(scale_bar_m(180_000.0), 20_000.0);
+        assert_eq!(scale_bar_m(9_000.0), 2_000.0);
+        assert_eq!(graticule_step_deg(1.3), 0.2);
+        assert_eq!(graticule_step_deg(0.05), 0.01);
+    }
+
+    #[test]
+    fn heat_map_puts_the_dense_cell_darkest_and_empty_cells_white() {
+        let e = Extent {
+            x_min: 0.0,
+            x_max: 100.0,
+            y_min: 0.0,
+            y_max: 100.0,
+        };
+        let mut pts = vec![(55.0, 55.0); 50];
+        pts.push((5.0, 95.0)); // north-west corner: row 0, column 0
+        let h = HeatMap::build(&e, &pts, 10);
+        assert_eq!((h.width, h.height), (10, 10));
+        let px = |r: usize, c: usize| &h.rgb[(r * 10 + c) * 3..(r * 10 + c) * 3 + 3];
+        assert_eq!(px(4, 5), &heat_colour(1.0));
+        assert_ne!(px(0, 0), &[255, 255, 255]);
+        assert_eq!(px(9, 0), &[255, 255, 255]);
+    }
+
+    #[test]
+    fn heat_colour_ends() {
+        assert_eq!(heat_colour(0.0), [255, 255, 255]);
+        assert_eq!(heat_colour(1.0), [120, 0, 20]);
+    }
+
+    #[test]
+    fn basemap_reads_lines_and_polygon_rings() {
+        let text = r#"{"type":"FeatureCollection","features":[
+          {"type":"Feature","properties":{},"geometry":{"type":"LineString","coordinates":[[0,0],[1,1]]}},
+          {"type":"Feature","properties":{},"geometry":{"type":"Polygon","coordinates":[[[0,0],[1,0],[1,1],[0,0]]]}},
+          {"type":"Feature","properties":{},"geometry":{"type":"Point","coordinates":[0,0]}}]}"#;
+        let lines = parse_basemap(text, "b.geojson").unwrap();
+        assert_eq!(lines.len(), 2);
+        let e = parse_basemap("{", "b.geojson").unwrap_err();
+        assert!(e.to_string().starts_with("b.geojson: GeoJSON"));
+    }
+}

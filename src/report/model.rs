@@ -1,0 +1,331 @@
+//! The report's input: plain data the assess pipeline fills in once, read by every writer (PDF,
+//! KML, GeoJSON). Nothing here computes a probability; the writers only lay out what they get.
+//! Also owns the operator's text blocks (`templates/report.toml`) and the prelaunch-notice figures
+//! derived from the nominal path.
+
+use std::path::Path;
+
+use serde::{Deserialize, Serialize};
+
+use crate::Error;
+use crate::outcome::{
+    Decision, EventEstimate, EventPoint, FlightStatus, LandingDispersion, ZoneKind, ZoneSummary,
+};
+
+/// 60 000 ft in metres (1 ft = 0.3048 m exactly, international foot).
+pub const FT_60000_M: f64 = 60_000.0 * 0.3048;
+
+/// Everything a report shows.
+#[derive(Clone, Debug)]
+pub struct ReportData {
+    /// Title line, e.g. "habrisk pre-flight assessment".
+    pub title: String,
+    pub decision: Decision,
+    /// Built-in (synthetic) weather: the report says it is not valid for a flight decision.
+    pub synthetic_weather: bool,
+    pub launch: EventPoint,
+    /// Balloon description, e.g. "Kaymont K1500, helium, neck lift 2.065 kg".
+    pub balloon: String,
+    /// Payload description, e.g. "1.0 kg, parachute 5 m/s at sea level".
+    pub payload: String,
+    /// Weather source and run, e.g. "GFS 0.25° 2024-01-01 00Z, f000–f012 (4 files)".
+    pub weather: String,
+    /// Members simulated (N).
+    pub members: u64,
+    /// Members whose fate is unknown (left coverage or still aloft), U.
+    pub unknown: u64,
+    pub seed: u64,
+    /// Confidence of the displayed two-sided intervals (e.g. 0.95).
+    pub confidence: f64,
+    /// One-sided level used per zone for the decision bounds (α/m, Bonferroni).
+    pub alpha_per_zone: f64,
+    /// Per-zone lines, in the order to print them.
+    pub zones: Vec<ZoneSummary>,
+    /// The union event "any restricted zone entered".
+    pub any_restricted: EventEstimate,
+    /// Footprints of the zones to draw (at least those in `zones`; more are fine).
+    pub zone_outlines: Vec<ZoneOutline>,
+    /// The nominal (no uncertainty) flight.
+    pub nominal_path: Vec<PathSample>,
+    /// A sample of member paths to draw (about 100; thinned points are fine).
+    pub sample_paths: Vec<Vec<PathSample>>,
+    /// One point per member that has an end point (landed or last known position).
+    pub landings: Vec<LandingPoint>,
+    /// Burst altitude of each member that burst, m MSL.
+    pub burst_altitudes_m: Vec<f64>,
+    /// Flight time of each member that landed, s.
+    pub flight_times_s: Vec<f64>,
+    pub dispersion: Option<LandingDispersion>,
+    /// Optional basemap lines (coastlines, borders), lon/lat degrees; see [`crate::report::load_basemap`].
+    pub basemap: Vec<geo::LineString<f64>>,
+    /// (setting, value) pairs: profile, physics options, every uncertainty setting, in print order.
+    pub assumptions: Vec<(String, String)>,
+    pub provenance: Provenance,
+    /// Operator, organization and compliance statement (from the template).
+    pub texts: TemplateTexts,
+}
+
+/// A zone footprint to draw.
+#[derive(Clone, Debug)]
+pub struct ZoneOutline {
+    pub id: String,
+    pub name: String,
+    pub kind: ZoneKind,
+    /// lon/lat degrees (x = lon).
+    pub footprint: geo::MultiPolygon<f64>,
+}
+
+/// One point of a drawn path.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PathSample {
+    /// Seconds since launch.
+    pub t_s: f64,
+    pub lat: f64,
+    pub lon: f64,
+    /// m MSL (geometric).
+    pub alt_m: f64,
+    /// Air pressure at the balloon, Pa, when known: the 60 000 ft crossing of the prelaunch
+    /// notice is then a standard pressure altitude (14 CFR 101.39(b)(3)); else geometric.
+    pub pressure_pa: Option<f64>,
+}
+
+/// One member's end point.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LandingPoint {
+    pub member: u64,
+    pub lat: f64,
+    pub lon: f64,
+    pub status: FlightStatus,
+    /// RFC 3339 UTC time of the end point.
+    pub time: String,
+}
+
+/// SHA-256 of one file.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct FileHash {
+    /// What the file is: "plan", "zones", "weather", "template", "basemap", "output".
+    pub role: String,
+    /// Inputs: as given on the command line (relative to where habrisk ran); outputs: relative
+    /// to the output folder.
+    pub path: String,
+    /// Lower-case hex.
+    pub sha256: String,
+}
+
+/// Where the result came from.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Provenance {
+    pub inputs: Vec<FileHash>,
+    /// The outputs written before the PDF (the PDF cannot contain its own hash; the manifest
+    /// has it).
+    pub outputs: Vec<FileHash>,
+    pub command_line: Vec<String>,
+    pub version: String,
+    pub seed: u64,
+}
+
+/// The operator's text blocks, from `templates/report.toml` or `--template FILE`.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TemplateTexts {
+    /// Name and contact of the person responsible for the flight.
+    pub operator: String,
+    /// Organization operating the balloon.
+    pub organization: String,
+    /// Balloon identification given to ATC (101.37(a)(1)).
+    pub balloon_identification: String,
+    /// The statement the operator signs.
+    pub compliance_statement: String,
+}
+
+/// The marker that starts every placeholder of the shipped template.
+pub const PLACEHOLDER_MARK: &str = "[EDIT";
+
+/// The template shipped with the tool.
+pub const DEFAULT_TEMPLATE: &str = include_str!("../../templates/report.toml");
+
+impl TemplateTexts {
+    /// Parse a template; `file` names it in errors.
+    pub fn parse(text: &str, file: &str) -> crate::Result<Self> {
+        toml::from_str(text).map_err(|e| {
+            let place = e
+                .span()
+                .map(|s| {
+                    let before = text.get(..s.start).unwrap_or(text);
+                    format!("line {}", before.matches('\n').count() + 1)
+                })
+                .unwrap_or_else(|| "template".to_string());
+            Error::input(file, place, e.message().to_string())
+        })
+    }
+
+    /// Read a template file (`--template FILE`).
+    pub fn load(path: &Path) -> crate::Result<Self> {
+        let text = std::fs::read_to_string(path).map_err(|e| Error::io(path.display(), e))?;
+        Self::parse(&text, &path.display().to_string())
+    }
+
+    /// The shipped template (`templates/report.toml`).
+    pub fn shipped() -> crate::Result<Self> {
+        Self::parse(DEFAULT_TEMPLATE, "templates/report.toml")
+    }
+
+    /// Names of the blocks that still hold a placeholder of the shipped template.
+    pub fn unfilled(&self) -> Vec<&'static str> {
+        let mut out = Vec::new();
+        for (name, text) in [
+            ("operator", &self.operator),
+            ("organization", &self.organization),
+            ("balloon_identification", &self.balloon_identification),
+            ("compliance_statement", &self.compliance_statement),
+        ] {
+            if text.contains(PLACEHOLDER_MARK) {
+                out.push(name);
+            }
+        }
+        out
+    }
+}
+
+/// The forecast figures a prelaunch notice carries (14 CFR 101.37(a)(2), (3), (5), (7), (8); the
+/// 60 000 ft crossing is what 101.39(b)(3) asks for), derived from the nominal path.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PrelaunchNotice {
+    pub launch_time: String,
+    pub launch_lat: f64,
+    pub launch_lon: f64,
+    pub launch_alt_m: f64,
+    /// Highest point of the nominal flight, m MSL.
+    pub max_altitude_m: f64,
+    /// Time after launch when the nominal flight first passes 60 000 ft going up, s; `None`:
+    /// not reached.
+    pub time_to_60000ft_s: Option<f64>,
+    /// Whether the crossing uses standard pressure altitude (true) or geometric altitude.
+    pub pressure_altitude_used: bool,
+    /// Nominal flight duration, s.
+    pub duration_s: f64,
+    /// Forecast impact: time and place of the nominal flight's last point.
+    pub impact_time: String,
+    pub impact_lat: f64,
+    pub impact_lon: f64,
+    /// Waypoints of the forecast trajectory (about every 15 minutes, plus burst and impact).
+    pub waypoints: Vec<Waypoint>,
+}
+
+/// One line of the forecast trajectory.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Waypoint {
+    pub time: String,
+    pub t_s: f64,
+    pub lat: f64,
+    pub lon: f64,
+    pub alt_m: f64,
+}
+
+/// Time `t_s` seconds after the RFC 3339 `launch`, as RFC 3339 UTC to the second; the offset in
+/// seconds when `launch` does not parse.
+pub fn time_after(launch: &str, t_s: f64) -> String {
+    match chrono::DateTime::parse_from_rfc3339(launch) {
+        Ok(t0) if t_s.is_finite() => {
+            let ms = (t_s * 1000.0).round() as i64;
+            let t = t0.with_timezone(&chrono::Utc) + chrono::Duration::milliseconds(ms);
+            t.format("%Y-%m-%dT%H:%M:%SZ").to_string()
+        }
+        _ => format!("{launch} + {t_s:.0} s"),
+    }
+}
+
+impl PrelaunchNotice {
+    /// The notice of `data`'s nominal flight; `None` when the nominal path is empty.
+    pub fn from_data(data: &ReportData) -> Option<Self> {
+        let path = &data.nominal_path;
+        let first = path.first()?;
+        let last = path.last()?;
+        let use_pressure = path.iter().all(|p| p.pressure_pa.is_some());
+        let height = |p: &PathSample| match (use_pressure, p.pressure_pa) {
+            (true, Some(pa)) => crate::atmosphere::pressure_altitude_m(pa),
+            _ => p.alt_m,
+        };
+        // First upward crossing, interpolated linearly between samples.
+        let mut crossing = None;
+        for w in path.windows(2) {
+            let (a, b) = (&w[0], &w[1]);
+            let (ha, hb) = (height(a), height(b));
+            if ha < FT_60000_M && hb >= FT_60000_M {
+                let f = (FT_60000_M - ha) / (hb - ha);
+                crossing = Some(a.t_s + f * (b.t_s - a.t_s));
+                break;
+            }
+        }
+        if crossing.is_none() && height(first) >= FT_60000_M {
+            crossing = Some(first.t_s);
+        }
+        let mut max_i = 0;
+        for (i, p) in path.iter().enumerate() {
+            if p.alt_m > path[max_i].alt_m {
+                max_i = i;
+            }
+        }
+        let mut waypoints = Vec::new();
+        let mut next_t = first.t_s;
+        for (i, p) in path.iter().enumerate() {
+            if p.t_s >= next_t || i == max_i || i + 1 == path.len() {
+                waypoints.push(Waypoint {
+                    time: time_after(&data.launch.time, p.t_s),
+                    t_s: p.t_s,
+                    lat: p.lat,
+                    lon: p.lon,
+                    alt_m: p.alt_m,
+                });
+                if p.t_s >= next_t {
+                    next_t = p.t_s + 900.0;
+                }
+            }
+        }
+        Some(PrelaunchNotice {
+            launch_time: data.launch.time.clone(),
+            launch_lat: data.launch.lat,
+            launch_lon: data.launch.lon,
+            launch_alt_m: data.launch.alt,
+            max_altitude_m: path[max_i].alt_m,
+            time_to_60000ft_s: crossing,
+            pressure_altitude_used: use_pressure,
+            duration_s: last.t_s - first.t_s,
+            impact_time: time_after(&data.launch.time, last.t_s),
+            impact_lat: last.lat,
+            impact_lon: last.lon,
+            waypoints,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn shipped_template_parses_and_is_marked_unfilled() {
+        let t = TemplateTexts::shipped().unwrap();
+        assert_eq!(t.unfilled().len(), 4);
+    }
+
+    #[test]
+    fn unknown_template_key_is_an_input_error_with_a_line() {
+        let e = TemplateTexts::parse(
+            "operator = \"a\"\norganization = \"b\"\nballoon_identification = \"c\"\ncompliance_statement = \"d\"\noperater = \"x\"\n",
+            "t.toml",
+        )
+        .unwrap_err();
+        let msg = e.to_string();
+        assert!(msg.starts_with("t.toml: line 5"), "{msg}");
+        assert_eq!(e.exit_code(), 2);
+    }
+
+    #[test]
+    fn time_after_adds_seconds() {
+        assert_eq!(
+            time_after("2024-01-01T01:00:00Z", 5400.0),
+            "2024-01-01T02:30:00Z"
+        );
+    }
+}

@@ -1,0 +1,468 @@
+//! The report writers on a made-up assessment near Washington DC: two zones, 200 landings, a few
+//! paths. Checks the PDF (header, determinism, its text through `pdftotext` when installed), the
+//! KML and GeoJSON, the manifest checks and the atomic output folder.
+
+use std::path::Path;
+use std::process::Command;
+
+use habrisk::outcome::{
+    Decision, Ellipse, EventEstimate, EventPoint, FlightStatus, LandingDispersion, LatLon,
+    ZoneKind, ZoneSummary,
+};
+use habrisk::report::manifest::{Manifest, Problem, sha256_file, verify_outputs, write_manifest};
+use habrisk::report::model::FileHash;
+use habrisk::report::{
+    LandingPoint, OutputDir, PathSample, Provenance, ReportData, TemplateTexts, ZoneOutline,
+    landings_geojson, paths_kml, render_pdf,
+};
+
+/// A tiny deterministic generator (SplitMix64, Steele et al. 2014) for the made-up data.
+struct SplitMix(u64);
+impl SplitMix {
+    fn next(&mut self) -> f64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+    }
+    /// Standard normal (Box–Muller).
+    fn normal(&mut self) -> f64 {
+        let u = self.next().max(1e-12);
+        let v = self.next();
+        (-2.0 * u.ln()).sqrt() * (std::f64::consts::TAU * v).cos()
+    }
+}
+
+fn rect(lon0: f64, lat0: f64, lon1: f64, lat1: f64) -> geo::MultiPolygon<f64> {
+    geo::MultiPolygon(vec![geo::Polygon::new(
+        geo::LineString::from(vec![
+            (lon0, lat0),
+            (lon1, lat0),
+            (lon1, lat1),
+            (lon0, lat1),
+            (lon0, lat0),
+        ]),
+        vec![],
+    )])
+}
+
+fn est(k: u64, n: u64) -> EventEstimate {
+    let p = k as f64 / n as f64;
+    EventEstimate {
+        k,
+        p,
+        lo: (p - 0.02).max(0.0),
+        hi: (p + 0.03).min(1.0),
+    }
+}
+
+/// A flight from (39.0, -76.9) drifting east, ascending at 5 m/s to 30 km, descending to the
+/// ground; `dx` shifts the drift.
+fn path(dx: f64, burst_m: f64) -> Vec<PathSample> {
+    let mut out = Vec::new();
+    let ascent_s = burst_m / 5.0;
+    let descent_s = 2400.0;
+    let mut t = 0.0;
+    while t <= ascent_s + descent_s {
+        let alt = if t <= ascent_s {
+            5.0 * t
+        } else {
+            burst_m * (1.0 - (t - ascent_s) / descent_s)
+        };
+        let f = t / (ascent_s + descent_s);
+        out.push(PathSample {
+            t_s: t,
+            lat: 39.0 + 0.08 * f + 0.02 * (f * 6.0).sin(),
+            lon: -76.9 + (0.55 + dx) * f,
+            alt_m: alt.max(0.0),
+            pressure_pa: Some(habrisk::atmosphere::standard_at(alt.max(0.0)).pressure_pa),
+        });
+        t += 120.0;
+    }
+    out
+}
+
+fn fake_data(decision: Decision, synthetic: bool) -> ReportData {
+    let mut rng = SplitMix(7);
+    let n = 200u64;
+    let mut landings = Vec::new();
+    let mut bursts = Vec::new();
+    let mut times = Vec::new();
+    for m in 0..n {
+        let status = if m % 67 == 5 {
+            FlightStatus::LeftCoverage
+        } else {
+            FlightStatus::Landed
+        };
+        landings.push(LandingPoint {
+            member: m,
+            lat: 39.08 + 0.05 * rng.normal(),
+            lon: -76.35 + 0.07 * rng.normal(),
+            status,
+            time: format!("2024-01-01T03:{:02}:{:02}Z", 10 + m % 40, m % 60),
+        });
+        bursts.push(30_000.0 + 1_500.0 * rng.normal());
+        if status == FlightStatus::Landed {
+            times.push(8_400.0 + 600.0 * rng.normal());
+        }
+    }
+    let zones = vec![
+        ZoneSummary {
+            id: "P-56A".into(),
+            name: "Washington DC prohibited area".into(),
+            kind: ZoneKind::RestrictedAirspace,
+            threshold: 0.01,
+            entry: est(0, n),
+            landing: est(0, n),
+            bound: 0.0149,
+            lower_bound: 0.0,
+            decision: Decision::Go,
+        },
+        ZoneSummary {
+            id: "CHES-BAY".into(),
+            name: "Chesapeake Bay".into(),
+            kind: ZoneKind::NoLanding,
+            threshold: 0.05,
+            entry: est(31, n),
+            landing: est(23, n),
+            bound: 0.17,
+            lower_bound: 0.08,
+            decision: decision,
+        },
+    ];
+    ReportData {
+        title: "habrisk pre-flight assessment".into(),
+        decision,
+        synthetic_weather: synthetic,
+        launch: EventPoint {
+            time: "2024-01-01T01:00:00Z".into(),
+            t: 0.0,
+            lat: 39.0,
+            lon: -76.9,
+            alt: 50.0,
+        },
+        balloon: "Kaymont K1500, helium, neck lift 2.065 kg".into(),
+        payload: "1.0 kg with parachute, 5 m/s at sea level".into(),
+        weather: "GFS 0.50 deg, run 2024-01-01 00Z, f000-f006 (3 files)".into(),
+        members: n,
+        unknown: 3,
+        seed: 42,
+        confidence: 0.95,
+        alpha_per_zone: 0.025,
+        zones,
+        any_restricted: est(0, n),
+        zone_outlines: vec![
+            ZoneOutline {
+                id: "P-56A".into(),
+                name: "Washington DC prohibited area".into(),
+                kind: ZoneKind::RestrictedAirspace,
+                footprint: rect(-77.06, 38.88, -77.0, 38.91),
+            },
+            ZoneOutline {
+                id: "CHES-BAY".into(),
+                name: "Chesapeake Bay".into(),
+                kind: ZoneKind::NoLanding,
+                footprint: rect(-76.45, 38.95, -76.3, 39.2),
+            },
+        ],
+        nominal_path: path(0.0, 30_000.0),
+        sample_paths: (0..12)
+            .map(|i| path(0.04 * (i as f64 - 6.0), 28_000.0 + 400.0 * i as f64))
+            .collect(),
+        landings,
+        burst_altitudes_m: bursts,
+        flight_times_s: times,
+        dispersion: Some(LandingDispersion {
+            n: n - 3,
+            mean: LatLon {
+                lat: 39.08,
+                lon: -76.35,
+            },
+            covariance_m2: [[3.7e7, 0.0], [0.0, 3.1e7]],
+            ellipses: vec![
+                Ellipse {
+                    level: 0.5,
+                    semi_major_m: 7_100.0,
+                    semi_minor_m: 6_500.0,
+                    azimuth_deg: 90.0,
+                },
+                Ellipse {
+                    level: 0.95,
+                    semi_major_m: 14_800.0,
+                    semi_minor_m: 13_600.0,
+                    azimuth_deg: 90.0,
+                },
+            ],
+        }),
+        basemap: vec![geo::LineString::from(vec![
+            (-77.2, 38.7),
+            (-76.8, 38.85),
+            (-76.5, 38.8),
+            (-76.2, 39.3),
+        ])],
+        assumptions: vec![
+            ("profile".into(), "physical (paper model), RK4 dt 2 s".into()),
+            ("thermal model".into(), "enabled".into()),
+            ("uncertainty: gas mass".into(), "relative sd 0.02 (normal)".into()),
+            ("uncertainty: wind direction".into(), "sd 5 deg per grid column".into()),
+        ],
+        provenance: Provenance {
+            inputs: vec![
+                FileHash {
+                    role: "plan".into(),
+                    path: "plans/umd-2024-01-01.toml".into(),
+                    sha256: "ab".repeat(32),
+                },
+                FileHash {
+                    role: "zones".into(),
+                    path: "zones/dc.geojson".into(),
+                    sha256: "cd".repeat(32),
+                },
+            ],
+            outputs: vec![FileHash {
+                role: "output".into(),
+                path: "summary.json".into(),
+                sha256: "ef".repeat(32),
+            }],
+            command_line: vec![
+                "habrisk".into(),
+                "assess".into(),
+                "plans/umd-2024-01-01.toml".into(),
+                "--seed".into(),
+                "42".into(),
+            ],
+            version: "0.1.0".into(),
+            seed: 42,
+        },
+        texts: TemplateTexts::shipped().unwrap(),
+    }
+}
+
+fn pdftotext(pdf: &[u8], dir: &Path) -> Option<String> {
+    if Command::new("pdftotext").arg("-v").output().is_err() {
+        eprintln!("skipped: pdftotext (poppler-utils) is not installed");
+        return None;
+    }
+    let p = dir.join("report.pdf");
+    std::fs::write(&p, pdf).unwrap();
+    let out = Command::new("pdftotext")
+        .arg("-layout")
+        .arg(&p)
+        .arg("-")
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "pdftotext failed: {:?}", out);
+    Some(String::from_utf8_lossy(&out.stdout).into_owned())
+}
+
+#[test]
+fn the_pdf_is_a_pdf_and_the_same_data_give_the_same_bytes() {
+    let data = fake_data(Decision::NoGo, false);
+    let a = render_pdf(&data).unwrap();
+    let b = render_pdf(&data).unwrap();
+    assert!(a.starts_with(b"%PDF-"));
+    assert!(a.len() > 5_000);
+    assert!(a == b, "two renders of the same data differ");
+    if let Some(dir) = std::env::var_os("HABRISK_REPORT_SAMPLE_DIR") {
+        std::fs::write(Path::new(&dir).join("report.pdf"), &a).unwrap();
+        let syn = render_pdf(&fake_data(Decision::Inconclusive, true)).unwrap();
+        std::fs::write(Path::new(&dir).join("report-synthetic.pdf"), &syn).unwrap();
+    }
+    // Other data, other bytes.
+    let c = render_pdf(&fake_data(Decision::Go, false)).unwrap();
+    assert!(a != c);
+}
+
+#[test]
+fn the_pdf_text_names_the_decision_every_zone_and_the_synthetic_warning() {
+    let dir = tempfile::tempdir().unwrap();
+    let data = fake_data(Decision::NoGo, false);
+    let Some(text) = pdftotext(&render_pdf(&data).unwrap(), dir.path()) else {
+        return;
+    };
+    assert!(text.contains("NO-GO"), "{text}");
+    for id in ["P-56A", "CHES-BAY"] {
+        assert!(text.contains(id), "zone {id} missing");
+    }
+    assert!(text.contains("Monte Carlo sampling error only"));
+    assert!(text.contains("60,000 ft"));
+    assert!(!text.contains("SYNTHETIC WEATHER"));
+    assert!(text.contains(&"ab".repeat(32)), "input hash missing");
+
+    let syn = fake_data(Decision::Inconclusive, true);
+    let text = pdftotext(&render_pdf(&syn).unwrap(), dir.path()).unwrap();
+    assert!(text.contains("INCONCLUSIVE"));
+    assert!(text.contains("SYNTHETIC WEATHER — NOT VALID FOR A FLIGHT DECISION"), "{text}");
+}
+
+#[test]
+fn a_long_zone_table_continues_on_the_next_page_and_keeps_every_zone() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut data = fake_data(Decision::Go, false);
+    let template = data.zones[0].clone();
+    for i in 0..90 {
+        let mut z = template.clone();
+        z.id = if i == 3 {
+            "A-VERY-LONG-ZONE-IDENTIFIER-FROM-ADDS-0003".to_string()
+        } else {
+            format!("R-{i:04}")
+        };
+        data.zones.push(z);
+    }
+    let pdf = render_pdf(&data).unwrap();
+    let Some(text) = pdftotext(&pdf, dir.path()) else {
+        return;
+    };
+    for z in &data.zones {
+        assert!(text.contains(&z.id), "zone {} missing", z.id);
+    }
+    assert!(text.contains("(continued)"));
+}
+
+#[test]
+fn kml_parses_and_has_every_member_zone_and_path() {
+    let data = fake_data(Decision::Go, false);
+    let kml = paths_kml(&data);
+    let mut reader = quick_xml::Reader::from_str(&kml);
+    let mut placemarks = 0;
+    let mut names = Vec::new();
+    let mut in_name = false;
+    loop {
+        match reader.read_event().expect("KML is well-formed XML") {
+            quick_xml::events::Event::Start(e) if e.name().as_ref() == b"Placemark" => {
+                placemarks += 1
+            }
+            quick_xml::events::Event::Start(e) if e.name().as_ref() == b"name" => in_name = true,
+            quick_xml::events::Event::Text(t) if in_name => {
+                names.push(String::from_utf8_lossy(t.as_ref()).into_owned());
+            }
+            quick_xml::events::Event::End(e) if e.name().as_ref() == b"name" => in_name = false,
+            quick_xml::events::Event::Eof => break,
+            _ => {}
+        }
+    }
+    // 2 zones + nominal + 12 samples + launch + 200 members.
+    assert_eq!(placemarks, 2 + 1 + 12 + 1 + 200);
+    for m in 0..200 {
+        assert!(names.contains(&format!("member {m}")), "member {m}");
+    }
+    assert!(names.contains(&"P-56A".to_string()));
+    assert!(names.contains(&"CHES-BAY".to_string()));
+    assert_eq!(kml, paths_kml(&data));
+}
+
+#[test]
+fn landings_geojson_has_one_point_per_member_with_status_and_time() {
+    let data = fake_data(Decision::Go, false);
+    let text = landings_geojson(&data);
+    let gj: geojson::GeoJson = text.parse().unwrap();
+    let geojson::GeoJson::FeatureCollection(fc) = gj else {
+        panic!("not a FeatureCollection")
+    };
+    assert_eq!(fc.features.len(), 200);
+    for (i, f) in fc.features.iter().enumerate() {
+        let props = f.properties.as_ref().unwrap();
+        assert_eq!(props["member"].as_u64(), Some(i as u64));
+        let status = props["status"].as_str().unwrap();
+        assert_eq!(status, data.landings[i].status.as_str());
+        assert_eq!(props["time"].as_str(), Some(data.landings[i].time.as_str()));
+        let geojson::GeometryValue::Point { coordinates } = &f.geometry.as_ref().unwrap().value
+        else {
+            panic!("not a point")
+        };
+        assert!((coordinates[0] - data.landings[i].lon).abs() < 1e-6);
+    }
+    assert!(text.contains("\"left_coverage\""));
+}
+
+fn manifest_for(dir: &Path, inputs: &Path) -> Manifest {
+    std::fs::write(dir.join("summary.json"), "{}\n").unwrap();
+    std::fs::write(dir.join("report.pdf"), b"%PDF-1.3 fake").unwrap();
+    std::fs::write(inputs.join("plan.toml"), "[launch]\n").unwrap();
+    let mut m = Manifest {
+        version: "0.1.0".into(),
+        command_line: vec!["habrisk".into(), "assess".into(), "plan.toml".into()],
+        seed: 1,
+        inputs: vec![FileHash {
+            role: "plan".into(),
+            path: "plan.toml".into(),
+            sha256: sha256_file(&inputs.join("plan.toml")).unwrap(),
+        }],
+        outputs: vec![],
+    };
+    m.hash_outputs(dir, &["summary.json", "report.pdf"]).unwrap();
+    write_manifest(dir, &m).unwrap();
+    m
+}
+
+#[test]
+fn verify_accepts_an_intact_archive_and_names_tampered_missing_and_changed_input_files() {
+    let out = tempfile::tempdir().unwrap();
+    let inp = tempfile::tempdir().unwrap();
+    let m = manifest_for(out.path(), inp.path());
+    let read = Manifest::read(out.path()).unwrap();
+    assert_eq!(read, m);
+    assert!(verify_outputs(out.path(), inp.path(), &read).is_empty());
+
+    std::fs::write(out.path().join("summary.json"), "{\"decision\":\"GO\"}\n").unwrap();
+    std::fs::remove_file(out.path().join("report.pdf")).unwrap();
+    std::fs::write(inp.path().join("plan.toml"), "[launch]\nlatitude = 1\n").unwrap();
+    let problems = verify_outputs(out.path(), inp.path(), &read);
+    assert_eq!(problems.len(), 3, "{problems:?}");
+    assert_eq!(problems[0].file, "plan plan.toml");
+    assert!(matches!(problems[0].problem, Problem::HashMismatch { .. }));
+    assert_eq!(problems[1].file, "output summary.json");
+    assert!(matches!(problems[1].problem, Problem::HashMismatch { .. }));
+    assert_eq!(problems[2].file, "output report.pdf");
+    assert_eq!(problems[2].problem, Problem::Missing);
+    assert_eq!(problems[2].to_string(), "output report.pdf: missing");
+}
+
+#[test]
+fn a_bad_manifest_is_an_input_error() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("manifest.json"), "{\"version\": 1}").unwrap();
+    let e = Manifest::read(dir.path()).unwrap_err();
+    assert_eq!(e.exit_code(), 2);
+    assert!(e.to_string().contains("manifest.json: line 1"), "{e}");
+}
+
+#[test]
+fn output_dir_is_refused_when_it_exists_and_replaced_only_at_commit_with_force() {
+    let parent = tempfile::tempdir().unwrap();
+    let target = parent.path().join("out");
+
+    // New folder: nothing visible until commit.
+    let o = OutputDir::create(&target, false).unwrap();
+    o.write("a.txt", "first").unwrap();
+    assert!(!target.exists());
+    o.commit().unwrap();
+    assert_eq!(std::fs::read_to_string(target.join("a.txt")).unwrap(), "first");
+
+    // Existing folder without --force: exit code 2, names --out.
+    let e = OutputDir::create(&target, false).unwrap_err();
+    assert_eq!(e.exit_code(), 2);
+    assert!(e.to_string().contains("--out: exists: use --force"), "{e}");
+
+    // With --force: the old result stays until commit.
+    let o = OutputDir::create(&target, true).unwrap();
+    o.write("b.txt", "second").unwrap();
+    assert_eq!(std::fs::read_to_string(target.join("a.txt")).unwrap(), "first");
+    o.commit().unwrap();
+    assert!(!target.join("a.txt").exists());
+    assert_eq!(std::fs::read_to_string(target.join("b.txt")).unwrap(), "second");
+
+    // A run that fails (dropped without commit) leaves the old result and no temp folder.
+    {
+        let o = OutputDir::create(&target, true).unwrap();
+        o.write("c.txt", "third").unwrap();
+        assert!(o.path().exists());
+    }
+    assert_eq!(std::fs::read_to_string(target.join("b.txt")).unwrap(), "second");
+    let names: Vec<String> = std::fs::read_dir(parent.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    assert_eq!(names, vec!["out".to_string()]);
+}
