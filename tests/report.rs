@@ -128,7 +128,7 @@ fn fake_data(decision: Decision, synthetic: bool) -> ReportData {
             landing: est(23, n),
             bound: 0.17,
             lower_bound: 0.08,
-            decision: decision,
+            decision,
         },
     ];
     ReportData {
@@ -202,10 +202,19 @@ fn fake_data(decision: Decision, synthetic: bool) -> ReportData {
             (-76.2, 39.3),
         ])],
         assumptions: vec![
-            ("profile".into(), "physical (paper model), RK4 dt 2 s".into()),
+            (
+                "profile".into(),
+                "physical (paper model), RK4 dt 2 s".into(),
+            ),
             ("thermal model".into(), "enabled".into()),
-            ("uncertainty: gas mass".into(), "relative sd 0.02 (normal)".into()),
-            ("uncertainty: wind direction".into(), "sd 5 deg per grid column".into()),
+            (
+                "uncertainty: gas mass".into(),
+                "relative sd 0.02 (normal)".into(),
+            ),
+            (
+                "uncertainty: wind direction".into(),
+                "sd 5 deg per grid column".into(),
+            ),
         ],
         provenance: Provenance {
             inputs: vec![
@@ -293,7 +302,10 @@ fn the_pdf_text_names_the_decision_every_zone_and_the_synthetic_warning() {
     let syn = fake_data(Decision::Inconclusive, true);
     let text = pdftotext(&render_pdf(&syn).unwrap(), dir.path()).unwrap();
     assert!(text.contains("INCONCLUSIVE"));
-    assert!(text.contains("SYNTHETIC WEATHER — NOT VALID FOR A FLIGHT DECISION"), "{text}");
+    assert!(
+        text.contains("SYNTHETIC WEATHER — NOT VALID FOR A FLIGHT DECISION"),
+        "{text}"
+    );
 }
 
 #[test]
@@ -391,7 +403,8 @@ fn manifest_for(dir: &Path, inputs: &Path) -> Manifest {
         }],
         outputs: vec![],
     };
-    m.hash_outputs(dir, &["summary.json", "report.pdf"]).unwrap();
+    m.hash_outputs(dir, &["summary.json", "report.pdf"])
+        .unwrap();
     write_manifest(dir, &m).unwrap();
     m
 }
@@ -438,7 +451,10 @@ fn output_dir_is_refused_when_it_exists_and_replaced_only_at_commit_with_force()
     o.write("a.txt", "first").unwrap();
     assert!(!target.exists());
     o.commit().unwrap();
-    assert_eq!(std::fs::read_to_string(target.join("a.txt")).unwrap(), "first");
+    assert_eq!(
+        std::fs::read_to_string(target.join("a.txt")).unwrap(),
+        "first"
+    );
 
     // Existing folder without --force: exit code 2, names --out.
     let e = OutputDir::create(&target, false).unwrap_err();
@@ -448,10 +464,16 @@ fn output_dir_is_refused_when_it_exists_and_replaced_only_at_commit_with_force()
     // With --force: the old result stays until commit.
     let o = OutputDir::create(&target, true).unwrap();
     o.write("b.txt", "second").unwrap();
-    assert_eq!(std::fs::read_to_string(target.join("a.txt")).unwrap(), "first");
+    assert_eq!(
+        std::fs::read_to_string(target.join("a.txt")).unwrap(),
+        "first"
+    );
     o.commit().unwrap();
     assert!(!target.join("a.txt").exists());
-    assert_eq!(std::fs::read_to_string(target.join("b.txt")).unwrap(), "second");
+    assert_eq!(
+        std::fs::read_to_string(target.join("b.txt")).unwrap(),
+        "second"
+    );
 
     // A run that fails (dropped without commit) leaves the old result and no temp folder.
     {
@@ -459,10 +481,70 @@ fn output_dir_is_refused_when_it_exists_and_replaced_only_at_commit_with_force()
         o.write("c.txt", "third").unwrap();
         assert!(o.path().exists());
     }
-    assert_eq!(std::fs::read_to_string(target.join("b.txt")).unwrap(), "second");
+    assert_eq!(
+        std::fs::read_to_string(target.join("b.txt")).unwrap(),
+        "second"
+    );
     let names: Vec<String> = std::fs::read_dir(parent.path())
         .unwrap()
         .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
         .collect();
     assert_eq!(names, vec!["out".to_string()]);
+}
+
+#[test]
+fn a_report_with_nothing_to_draw_still_renders() {
+    let mut data = fake_data(Decision::Inconclusive, true);
+    data.zones.clear();
+    data.zone_outlines.clear();
+    data.nominal_path.clear();
+    data.sample_paths.clear();
+    data.landings.clear();
+    data.burst_altitudes_m = vec![30_000.0; 5];
+    data.flight_times_s.clear();
+    data.dispersion = None;
+    data.basemap.clear();
+    data.assumptions.clear();
+    data.provenance = Provenance::default();
+    let pdf = render_pdf(&data).unwrap();
+    assert!(pdf.starts_with(b"%PDF-"));
+    let dir = tempfile::tempdir().unwrap();
+    if let Some(text) = pdftotext(&pdf, dir.path()) {
+        assert!(text.contains("no nominal path"));
+        assert!(text.contains("no dispersion"));
+    }
+}
+
+#[test]
+fn the_prelaunch_notice_times_60000_ft_by_pressure_altitude_or_geometric_height() {
+    use habrisk::report::PrelaunchNotice;
+    // Ascent at 5 m/s: geometric 60 000 ft = 18 288 m is passed at 18 288 / 5 = 3 657.6 s.
+    let mut data = fake_data(Decision::Go, false);
+    for p in &mut data.nominal_path {
+        p.pressure_pa = None;
+    }
+    let n = PrelaunchNotice::from_data(&data).unwrap();
+    assert!(!n.pressure_altitude_used);
+    assert!((n.time_to_60000ft_s.unwrap() - 3657.6).abs() < 1e-6);
+    assert_eq!(n.max_altitude_m, 30_000.0);
+    assert_eq!(n.launch_time, "2024-01-01T01:00:00Z");
+    assert_eq!(n.impact_time, "2024-01-01T03:20:00Z"); // 6 000 s up + 2 400 s down
+    // With the standard atmosphere's pressure on the path, 60 000 ft standard pressure altitude
+    // (geopotential) is geometric 18 288 m × R / (R − 18 288 m) ≈ 18 340.6 m: 3 668.1 s.
+    let data = fake_data(Decision::Go, false);
+    let n = PrelaunchNotice::from_data(&data).unwrap();
+    assert!(n.pressure_altitude_used);
+    let z = habrisk::atmosphere::geometric_from_geopotential(18_288.0);
+    assert!(
+        (n.time_to_60000ft_s.unwrap() - z / 5.0).abs() < 0.5,
+        "{:?}",
+        n.time_to_60000ft_s
+    );
+    // A flight that stays low never reaches it.
+    let mut low = fake_data(Decision::Go, false);
+    low.nominal_path = path(0.0, 15_000.0);
+    assert_eq!(
+        PrelaunchNotice::from_data(&low).unwrap().time_to_60000ft_s,
+        None
+    );
 }

@@ -28,7 +28,11 @@ pub fn landings_geojson(data: &ReportData) -> String {
             l.member,
             l.status.as_str()
         );
-        s.push_str(if i + 1 < data.landings.len() { ",\n" } else { "\n" });
+        s.push_str(if i + 1 < data.landings.len() {
+            ",\n"
+        } else {
+            "\n"
+        });
     }
     s.push_str("]}\n");
     s

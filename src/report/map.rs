@@ -87,7 +87,10 @@ impl Extent {
         self.x_min > self.x_max
     }
     fn intersects(&self, o: &Extent) -> bool {
-        self.x_min <= o.x_max && o.x_min <= self.x_max && self.y_min <= o.y_max && o.y_min <= self.y_max
+        self.x_min <= o.x_max
+            && o.x_min <= self.x_max
+            && self.y_min <= o.y_max
+            && o.y_min <= self.y_max
     }
     fn union(&self, o: &Extent) -> Extent {
         Extent {
@@ -129,7 +132,11 @@ impl MapView {
         let projection = LocalProjection::new(data.launch.lat, data.launch.lon);
         let mut flight = Extent::empty();
         flight.add(projection.forward(data.launch.lat, data.launch.lon));
-        for p in data.nominal_path.iter().chain(data.sample_paths.iter().flatten()) {
+        for p in data
+            .nominal_path
+            .iter()
+            .chain(data.sample_paths.iter().flatten())
+        {
             flight.add(projection.forward(p.lat, p.lon));
         }
         for l in &data.landings {
@@ -207,7 +214,9 @@ pub fn nice_step(span: f64, target_count: f64) -> f64 {
 /// Graticule step in degrees for a span of `span_deg`, from a fixed ladder of steps that read
 /// well as decimal degrees.
 pub fn graticule_step_deg(span_deg: f64) -> f64 {
-    const STEPS: [f64; 12] = [0.01, 0.02, 0.05, 0.1, 0.2, 0.25, 0.5, 1.0, 2.0, 5.0, 10.0, 20.0];
+    const STEPS: [f64; 12] = [
+        0.01, 0.02, 0.05, 0.1, 0.2, 0.25, 0.5, 1.0, 2.0, 5.0, 10.0, 20.0,
+    ];
     for s in STEPS {
         if span_deg / s <= 7.0 {
             return s;
@@ -256,7 +265,11 @@ pub fn heat_colour(t: f64) -> [u8; 3] {
         (0.75, [220.0, 40.0, 30.0]),
         (1.0, [120.0, 0.0, 20.0]),
     ];
-    let t = if t.is_finite() { t.clamp(0.0, 1.0) } else { 0.0 };
+    let t = if t.is_finite() {
+        t.clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
     let mut out = [255u8; 3];
     for w in STOPS.windows(2) {
         let ((t0, c0), (t1, c1)) = (w[0], w[1]);
@@ -271,48 +284,86 @@ pub fn heat_colour(t: f64) -> [u8; 3] {
     out
 }
 
+/// Silverman's rule-of-thumb bandwidth of a Gaussian kernel, h = 0.9 · min(σ, IQR / 1.34) ·
+/// n^(−1/5) (Silverman 1986, *Density Estimation for Statistics and Data Analysis*, eq. 3.31),
+/// for one coordinate; 0 for fewer than two values.
+pub fn silverman_bandwidth(values: &[f64]) -> f64 {
+    let n = values.len();
+    if n < 2 {
+        return 0.0;
+    }
+    let mean = values.iter().sum::<f64>() / n as f64;
+    let sd = (values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n as f64 - 1.0)).sqrt();
+    let mut sorted = values.to_vec();
+    sorted.sort_by(f64::total_cmp);
+    let q = |p: f64| sorted[((p * (n as f64 - 1.0)).round() as usize).min(n - 1)];
+    let iqr = q(0.75) - q(0.25);
+    let spread = if iqr > 0.0 { sd.min(iqr / 1.34) } else { sd };
+    0.9 * spread * (n as f64).powf(-0.2)
+}
+
 impl HeatMap {
-    /// Count `points` (projected metres) into cells of about `cell_m`, smooth with a 3×3
-    /// binomial kernel (weights 1-2-1), and colour by density relative to the maximum. Square
-    /// root scaling keeps sparse tails visible next to a dense core.
+    /// A kernel density estimate of `points` (projected metres) on a grid of
+    /// `target_cells_across` cells over the extent: counts per cell blurred by a Gaussian of
+    /// Silverman's bandwidth (at least 0.7 cell), so the values are expected members per cell.
+    /// Coloured by density relative to the maximum; square-root scaling keeps sparse tails
+    /// visible next to a dense core.
     pub fn build(extent: &Extent, points: &[(f64, f64)], target_cells_across: usize) -> HeatMap {
         let across = target_cells_across.max(8);
         let cell_m = (extent.width() / across as f64).max(1.0);
         let width = across;
         let height = ((extent.height() / cell_m).ceil() as usize).clamp(1, 4 * across);
         let mut counts = vec![0f64; width * height];
+        let mut xs = Vec::with_capacity(points.len());
+        let mut ys = Vec::with_capacity(points.len());
         for &(x, y) in points {
             if !extent.contains(x, y) {
                 continue;
             }
+            xs.push(x);
+            ys.push(y);
             let col = (((x - extent.x_min) / cell_m) as usize).min(width - 1);
             let row = (((extent.y_max - y) / cell_m) as usize).min(height - 1);
             counts[row * width + col] += 1.0;
         }
-        let mut smooth = vec![0f64; width * height];
-        for row in 0..height {
-            for col in 0..width {
-                let mut acc = 0.0;
-                let mut wsum = 0.0;
-                for dr in -1i64..=1 {
-                    for dc in -1i64..=1 {
-                        let r = row as i64 + dr;
-                        let c = col as i64 + dc;
-                        if r < 0 || c < 0 || r >= height as i64 || c >= width as i64 {
-                            continue;
+        let h = 0.5 * (silverman_bandwidth(&xs) + silverman_bandwidth(&ys));
+        let sigma = (h / cell_m).clamp(0.7, 15.0);
+        let radius = (3.0 * sigma).ceil() as i64;
+        let kernel: Vec<f64> = (-radius..=radius)
+            .map(|i| (-0.5 * (i as f64 / sigma).powi(2)).exp())
+            .collect();
+        let ksum: f64 = kernel.iter().sum();
+        let kernel: Vec<f64> = kernel.iter().map(|k| k / ksum).collect();
+        // Separable blur: rows, then columns (mass beyond the edges is dropped).
+        let blur = |src: &[f64], along_rows: bool| -> Vec<f64> {
+            let mut out = vec![0f64; width * height];
+            for row in 0..height {
+                for col in 0..width {
+                    let v = src[row * width + col];
+                    if v == 0.0 {
+                        continue;
+                    }
+                    for (ki, k) in kernel.iter().enumerate() {
+                        let d = ki as i64 - radius;
+                        let (r, c) = if along_rows {
+                            (row as i64, col as i64 + d)
+                        } else {
+                            (row as i64 + d, col as i64)
+                        };
+                        if r >= 0 && c >= 0 && r < height as i64 && c < width as i64 {
+                            out[r as usize * width + c as usize] += v * k;
                         }
-                        let w = ((2 - dr.abs()) * (2 - dc.abs())) as f64;
-                        acc += w * counts[r as usize * width + c as usize];
-                        wsum += w;
                     }
                 }
-                smooth[row * width + col] = acc / wsum.max(1.0);
             }
-        }
+            out
+        };
+        let smooth = blur(&blur(&counts, true), false);
         let max = smooth.iter().cloned().fold(0.0, f64::max);
         let mut rgb = Vec::with_capacity(width * height * 3);
         for v in &smooth {
-            let t = if max > 0.0 && *v > 0.0 {
+            // Cells below 1 % of the peak stay white: no speckle from kernel tails.
+            let t = if max > 0.0 && *v > 0.01 * max {
                 0.08 + 0.92 * (v / max).sqrt()
             } else {
                 0.0
@@ -451,6 +502,33 @@ mod tests {
         assert_eq!(px(4, 5), &heat_colour(1.0));
         assert_ne!(px(0, 0), &[255, 255, 255]);
         assert_eq!(px(9, 0), &[255, 255, 255]);
+    }
+
+    #[test]
+    fn silverman_bandwidth_of_a_known_sample() {
+        // 1..=5: sd = 1.5811, IQR = 4 - 2 = 2, 2 / 1.34 = 1.4925; h = 0.9 × 1.4925 × 5^-0.2
+        // = 0.9 × 1.4925 × 0.72478 = 0.97357.
+        let h = silverman_bandwidth(&[1.0, 2.0, 3.0, 4.0, 5.0]);
+        assert!((h - 0.97357).abs() < 1e-4, "{h}");
+        assert_eq!(silverman_bandwidth(&[1.0]), 0.0);
+    }
+
+    #[test]
+    fn heat_map_mass_is_the_number_of_points_away_from_the_edges() {
+        let e = Extent {
+            x_min: 0.0,
+            x_max: 1000.0,
+            y_min: 0.0,
+            y_max: 1000.0,
+        };
+        let pts: Vec<(f64, f64)> = (0..40).map(|i| (450.0 + i as f64 * 2.5, 500.0)).collect();
+        let h = HeatMap::build(&e, &pts, 50);
+        // max_per_cell is a density in members per cell: below the 40 points, above 1.
+        assert!(
+            h.max_per_cell > 1.0 && h.max_per_cell < 40.0,
+            "{}",
+            h.max_per_cell
+        );
     }
 
     #[test]

@@ -30,9 +30,7 @@ impl OutputDir {
         let name = target
             .file_name()
             .map(|n| n.to_string_lossy().into_owned())
-            .ok_or_else(|| {
-                Error::input(target.display(), "--out", "is not a folder name")
-            })?;
+            .ok_or_else(|| Error::input(target.display(), "--out", "is not a folder name"))?;
         let parent = match target.parent() {
             Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
             _ => PathBuf::from("."),

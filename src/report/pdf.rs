@@ -266,7 +266,14 @@ impl Flow {
         } else {
             format!("{} (continued)", self.heading)
         };
-        c.text(MARGIN, PAGE_H - MARGIN - 14.0, BuiltinFont::HelveticaBold, 14.0, BLACK, &title);
+        c.text(
+            MARGIN,
+            PAGE_H - MARGIN - 14.0,
+            BuiltinFont::HelveticaBold,
+            14.0,
+            BLACK,
+            &title,
+        );
         self.pages.push(c);
         self.y = PAGE_H - MARGIN - 36.0;
     }
@@ -350,7 +357,12 @@ fn fmt_duration(s: f64) -> String {
         return "unknown".to_string();
     }
     let total = s.round().max(0.0) as u64;
-    format!("{}:{:02}:{:02}", total / 3600, (total / 60) % 60, total % 60)
+    format!(
+        "{}:{:02}:{:02}",
+        total / 3600,
+        (total / 60) % 60,
+        total % 60
+    )
 }
 
 /// Pad or cut `s` to exactly `n` characters (Courier columns).
@@ -398,7 +410,14 @@ fn decision_pages(data: &ReportData) -> Vec<Canvas> {
             "INCONCLUSIVE: neither GO nor NO-GO is shown at this confidence; more members (or fewer unknown ones) may decide."
         }
     };
-    f.para(MARGIN, CONTENT_W, BuiltinFont::Helvetica, 9.0, BLACK, meaning);
+    f.para(
+        MARGIN,
+        CONTENT_W,
+        BuiltinFont::Helvetica,
+        9.0,
+        BLACK,
+        meaning,
+    );
     if data.synthetic_weather {
         f.gap(4.0);
         let top = f.need(34.0);
@@ -470,7 +489,7 @@ fn decision_pages(data: &ReportData) -> Vec<Canvas> {
     // The zone table, Courier 7.5 pt: 4.5 pt per character, 114 characters across.
     f.section("Zones");
     let size = 7.5;
-    const W: [usize; 7] = [20, 11, 9, 25, 25, 9, 13];
+    const W: [usize; 7] = [20, 11, 10, 25, 25, 9, 13];
     let header = [
         "zone id",
         "kind",
@@ -497,10 +516,18 @@ fn decision_pages(data: &ReportData) -> Vec<Canvas> {
         };
         let mut cells_wo = cells;
         cells_wo[6] = "";
-        f.page().text(MARGIN, y, font, size, BLACK, &row_text(cells_wo));
+        f.page()
+            .text(MARGIN, y, font, size, BLACK, &row_text(cells_wo));
         if let Some(d) = decision {
             let x = MARGIN + 0.6 * size * W[..6].iter().sum::<usize>() as f32;
-            f.page().text(x, y, BuiltinFont::CourierBold, size, decision_colour(d), cells[6]);
+            f.page().text(
+                x,
+                y,
+                BuiltinFont::CourierBold,
+                size,
+                decision_colour(d),
+                cells[6],
+            );
         } else {
             let x = MARGIN + 0.6 * size * W[..6].iter().sum::<usize>() as f32;
             f.page().text(x, y, font, size, BLACK, cells[6]);
@@ -600,12 +627,7 @@ fn fmt_deg(v: f64, step: f64, pos: char, neg: char) -> String {
     } else {
         (-step.log10()).ceil().max(0.0) as usize + usize::from(step == 0.25)
     };
-    format!(
-        "{:.*}°{}",
-        dec,
-        v.abs(),
-        if v >= 0.0 { pos } else { neg }
-    )
+    format!("{:.*}°{}", dec, v.abs(), if v >= 0.0 { pos } else { neg })
 }
 
 /// The map page and the heat-map image it uses.
@@ -613,7 +635,14 @@ fn map_page(data: &ReportData) -> (Canvas, RawImage) {
     let view = MapView::fit(data, f64::from(MAP_W / MAP_H));
     let frame = MapFrame { view };
     let mut c = Canvas::default();
-    c.text(MARGIN, PAGE_H - MARGIN - 14.0, BuiltinFont::HelveticaBold, 14.0, BLACK, "Map");
+    c.text(
+        MARGIN,
+        PAGE_H - MARGIN - 14.0,
+        BuiltinFont::HelveticaBold,
+        14.0,
+        BLACK,
+        "Map",
+    );
     let bottom = MAP_TOP - MAP_H;
 
     // Heat map of the landed members' end points.
@@ -624,7 +653,7 @@ fn map_page(data: &ReportData) -> (Canvas, RawImage) {
         .filter(|l| l.status == FlightStatus::Landed)
         .map(|l| proj.forward(l.lat, l.lon))
         .collect();
-    let heat = HeatMap::build(&view.extent, &pts, 110);
+    let heat = HeatMap::build(&view.extent, &pts, 200);
     let img = RawImage {
         pixels: RawImageData::U8(heat.rgb.clone()),
         width: heat.width,
@@ -686,7 +715,12 @@ fn map_page(data: &ReportData) -> (Canvas, RawImage) {
     let rings_of = |z: &crate::report::model::ZoneOutline| -> Vec<Vec<(f32, f32)>> {
         let mut rings = Vec::new();
         for poly in &z.footprint.0 {
-            rings.push(poly.exterior().coords().map(|p| frame.xy(p.y, p.x)).collect());
+            rings.push(
+                poly.exterior()
+                    .coords()
+                    .map(|p| frame.xy(p.y, p.x))
+                    .collect(),
+            );
             for h in poly.interiors() {
                 rings.push(h.coords().map(|p| frame.xy(p.y, p.x)).collect());
             }
@@ -735,7 +769,11 @@ fn map_page(data: &ReportData) -> (Canvas, RawImage) {
 
     // Members of unknown fate: their last known position as small orange crosses.
     c.stroke((0.95, 0.45, 0.0), 0.8);
-    for l in data.landings.iter().filter(|l| l.status != FlightStatus::Landed) {
+    for l in data
+        .landings
+        .iter()
+        .filter(|l| l.status != FlightStatus::Landed)
+    {
         let (x, y) = frame.xy(l.lat, l.lon);
         c.polyline(&[(x - 2.0, y - 2.0), (x + 2.0, y + 2.0)]);
         c.polyline(&[(x - 2.0, y + 2.0), (x + 2.0, y - 2.0)]);
@@ -752,22 +790,29 @@ fn map_page(data: &ReportData) -> (Canvas, RawImage) {
     c.fill(BLACK);
     c.stroke(WHITE, 0.8);
     c.polygon(
-        &[vec![(lx - 5.0, ly - 4.0), (lx + 5.0, ly - 4.0), (lx, ly + 6.0)]],
+        &[vec![
+            (lx - 5.0, ly - 4.0),
+            (lx + 5.0, ly - 4.0),
+            (lx, ly + 6.0),
+        ]],
         PaintMode::FillStroke,
     );
 
-    // Zone labels at the centre of each zone's bounding box, when inside the map.
+    // Zone labels just inside the top of each zone's bounding box (clear of the landing core,
+    // which the centre often is), kept inside the map.
     for z in &data.zone_outlines {
         use geo::BoundingRect;
         if let Some(r) = z.footprint.bounding_rect() {
-            let (x, y) = frame.xy(0.5 * (r.min().y + r.max().y), 0.5 * (r.min().x + r.max().x));
-            if x > MAP_X + 10.0 && x < MAP_X + MAP_W - 10.0 && y > bottom + 10.0 && y < MAP_TOP - 10.0
-            {
+            let (x0, y0) = frame.xy(r.min().y, r.min().x);
+            let (x1, y1) = frame.xy(r.max().y, r.max().x);
+            let x = (0.5 * (x0 + x1)).clamp(MAP_X + 30.0, MAP_X + MAP_W - 30.0);
+            let y = (y1 - 9.0).min(MAP_TOP - 12.0);
+            if y > bottom + 4.0 && y >= y0 - 9.0 && x1 > MAP_X && x0 < MAP_X + MAP_W {
                 let colour = match z.kind {
                     ZoneKind::RestrictedAirspace => (0.55, 0.05, 0.05),
                     ZoneKind::NoLanding => (0.05, 0.15, 0.5),
                 };
-                c.text_centred(x, y - 2.5, BuiltinFont::HelveticaBold, 7.0, colour, &z.id);
+                c.text_centred(x, y, BuiltinFont::HelveticaBold, 7.0, colour, &z.id);
             }
         }
     }
@@ -805,7 +850,14 @@ fn map_page(data: &ReportData) -> (Canvas, RawImage) {
     } else {
         format!("{bar_m} m")
     };
-    c.text_centred(sx + bar_pt / 2.0, sy + 7.0, BuiltinFont::Helvetica, 7.0, BLACK, &label);
+    c.text_centred(
+        sx + bar_pt / 2.0,
+        sy + 7.0,
+        BuiltinFont::Helvetica,
+        7.0,
+        BLACK,
+        &label,
+    );
 
     // North arrow, top right inside the frame (north is up: the projection keeps meridians
     // vertical).
@@ -814,7 +866,12 @@ fn map_page(data: &ReportData) -> (Canvas, RawImage) {
     c.rect(nx - 10.0, ny - 6.0, 20.0, 32.0, PaintMode::Fill);
     c.fill(BLACK);
     c.polygon(
-        &[vec![(nx - 5.0, ny), (nx, ny + 16.0), (nx + 5.0, ny), (nx, ny + 4.0)]],
+        &[vec![
+            (nx - 5.0, ny),
+            (nx, ny + 16.0),
+            (nx + 5.0, ny),
+            (nx, ny + 4.0),
+        ]],
         PaintMode::Fill,
     );
     c.text_centred(nx, ny + 18.0, BuiltinFont::HelveticaBold, 7.0, BLACK, "N");
@@ -827,10 +884,23 @@ fn map_page(data: &ReportData) -> (Canvas, RawImage) {
         c.text(x + 16.0, y, BuiltinFont::Helvetica, 7.5, BLACK, label);
     };
     swatch(&mut c, MARGIN, y, (0.94, 0.7, 0.7), "restricted airspace");
-    swatch(&mut c, MARGIN + 120.0, y, (0.7, 0.8, 0.96), "no-landing zone");
+    swatch(
+        &mut c,
+        MARGIN + 120.0,
+        y,
+        (0.7, 0.8, 0.96),
+        "no-landing zone",
+    );
     c.stroke(BLACK, 1.4);
     c.polyline(&[(MARGIN + 240.0, y + 3.0), (MARGIN + 252.0, y + 3.0)]);
-    c.text(MARGIN + 256.0, y, BuiltinFont::Helvetica, 7.5, BLACK, "nominal path (o: nominal landing)");
+    c.text(
+        MARGIN + 256.0,
+        y,
+        BuiltinFont::Helvetica,
+        7.5,
+        BLACK,
+        "nominal path (o: nominal landing)",
+    );
     c.stroke(SAMPLE, 0.5);
     c.polyline(&[(MARGIN + 390.0, y + 3.0), (MARGIN + 402.0, y + 3.0)]);
     c.text(
@@ -844,14 +914,32 @@ fn map_page(data: &ReportData) -> (Canvas, RawImage) {
     y -= 14.0;
     c.fill(BLACK);
     c.polygon(
-        &[vec![(MARGIN + 1.0, y - 1.0), (MARGIN + 11.0, y - 1.0), (MARGIN + 6.0, y + 8.0)]],
+        &[vec![
+            (MARGIN + 1.0, y - 1.0),
+            (MARGIN + 11.0, y - 1.0),
+            (MARGIN + 6.0, y + 8.0),
+        ]],
         PaintMode::Fill,
     );
-    c.text(MARGIN + 16.0, y, BuiltinFont::Helvetica, 7.5, BLACK, "launch");
+    c.text(
+        MARGIN + 16.0,
+        y,
+        BuiltinFont::Helvetica,
+        7.5,
+        BLACK,
+        "launch",
+    );
     c.stroke((0.95, 0.45, 0.0), 0.8);
     c.polyline(&[(MARGIN + 122.0, y), (MARGIN + 128.0, y + 6.0)]);
     c.polyline(&[(MARGIN + 122.0, y + 6.0), (MARGIN + 128.0, y)]);
-    c.text(MARGIN + 136.0, y, BuiltinFont::Helvetica, 7.5, BLACK, "last position of a member of unknown fate");
+    c.text(
+        MARGIN + 136.0,
+        y,
+        BuiltinFont::Helvetica,
+        7.5,
+        BLACK,
+        "last position of a member of unknown fate",
+    );
     y -= 14.0;
     // Colour bar of the heat map.
     let bar_x = MARGIN + 16.0;
@@ -875,7 +963,7 @@ fn map_page(data: &ReportData) -> (Canvas, RawImage) {
         7.5,
         BLACK,
         &format!(
-            "landing density of the {} landed members: 0 to {:.1} per {:.2} km cell (smoothed, square-root scale)",
+            "landing density of the {} landed members: 0 to {:.2} per {:.2} km cell (kernel estimate, square-root scale)",
             pts.len(),
             heat.max_per_cell,
             cell_km
@@ -905,12 +993,26 @@ struct Axes {
 
 /// A histogram of `values` (already in display units) in `ax`.
 fn histogram(c: &mut Canvas, ax: &Axes, values: &[f64], title: &str, unit: &str) {
-    c.text(ax.x, ax.y + ax.h + 18.0, BuiltinFont::HelveticaBold, 9.0, BLACK, title);
+    c.text(
+        ax.x,
+        ax.y + ax.h + 18.0,
+        BuiltinFont::HelveticaBold,
+        9.0,
+        BLACK,
+        title,
+    );
     let finite: Vec<f64> = values.iter().copied().filter(|v| v.is_finite()).collect();
     c.stroke(BLACK, 0.6);
     c.polyline(&[(ax.x, ax.y + ax.h), (ax.x, ax.y), (ax.x + ax.w, ax.y)]);
     if finite.is_empty() {
-        c.text(ax.x + 10.0, ax.y + ax.h / 2.0, BuiltinFont::Helvetica, 8.0, GREY, "no members");
+        c.text(
+            ax.x + 10.0,
+            ax.y + ax.h / 2.0,
+            BuiltinFont::Helvetica,
+            8.0,
+            GREY,
+            "no members",
+        );
         return;
     }
     let n = finite.len() as f64;
@@ -945,18 +1047,43 @@ fn histogram(c: &mut Canvas, ax: &Axes, values: &[f64], title: &str, unit: &str)
     while t <= start + span + 1e-9 {
         let x = ax.x + ((t - start) / span) as f32 * ax.w;
         c.polyline(&[(x, ax.y), (x, ax.y - 3.0)]);
-        let dec = if tick >= 1.0 { 0 } else { (-tick.log10()).ceil() as usize };
-        c.text_centred(x, ax.y - 11.0, BuiltinFont::Helvetica, 7.0, BLACK, &format!("{t:.dec$}"));
+        let dec = if tick >= 1.0 {
+            0
+        } else {
+            (-tick.log10()).ceil() as usize
+        };
+        c.text_centred(
+            x,
+            ax.y - 11.0,
+            BuiltinFont::Helvetica,
+            7.0,
+            BLACK,
+            &format!("{t:.dec$}"),
+        );
         t += tick;
     }
-    c.text_centred(ax.x + ax.w / 2.0, ax.y - 22.0, BuiltinFont::Helvetica, 7.5, BLACK, unit);
+    c.text_centred(
+        ax.x + ax.w / 2.0,
+        ax.y - 22.0,
+        BuiltinFont::Helvetica,
+        7.5,
+        BLACK,
+        unit,
+    );
     // y ticks
     let ytick = nice_step(max as f64, 4.0).max(1.0);
     let mut k = 0.0;
     while k <= max as f64 + 1e-9 {
         let y = ax.y + (k / max as f64) as f32 * ax.h;
         c.polyline(&[(ax.x, y), (ax.x - 3.0, y)]);
-        c.text_right(ax.x - 5.0, y - 2.5, BuiltinFont::Helvetica, 7.0, BLACK, &format!("{k:.0}"));
+        c.text_right(
+            ax.x - 5.0,
+            y - 2.5,
+            BuiltinFont::Helvetica,
+            7.0,
+            BLACK,
+            &format!("{k:.0}"),
+        );
         k += ytick;
     }
     let mut sorted = finite.clone();
@@ -983,21 +1110,38 @@ fn histogram(c: &mut Canvas, ax: &Axes, values: &[f64], title: &str, unit: &str)
 
 fn distributions_page(data: &ReportData) -> Canvas {
     let mut c = Canvas::default();
-    c.text(MARGIN, PAGE_H - MARGIN - 14.0, BuiltinFont::HelveticaBold, 14.0, BLACK, "Distributions");
+    c.text(
+        MARGIN,
+        PAGE_H - MARGIN - 14.0,
+        BuiltinFont::HelveticaBold,
+        14.0,
+        BLACK,
+        "Distributions",
+    );
     let burst_km: Vec<f64> = data.burst_altitudes_m.iter().map(|m| m / 1000.0).collect();
     let time_min: Vec<f64> = data.flight_times_s.iter().map(|s| s / 60.0).collect();
     let hw = (CONTENT_W - 50.0) / 2.0;
     let top = PAGE_H - MARGIN - 60.0;
     histogram(
         &mut c,
-        &Axes { x: MARGIN + 20.0, y: top - 170.0, w: hw - 10.0, h: 170.0 },
+        &Axes {
+            x: MARGIN + 20.0,
+            y: top - 170.0,
+            w: hw - 10.0,
+            h: 170.0,
+        },
         &burst_km,
         "Burst altitude",
         "km MSL",
     );
     histogram(
         &mut c,
-        &Axes { x: MARGIN + 50.0 + hw, y: top - 170.0, w: hw - 10.0, h: 170.0 },
+        &Axes {
+            x: MARGIN + 50.0 + hw,
+            y: top - 170.0,
+            w: hw - 10.0,
+            h: 170.0,
+        },
         &time_min,
         "Flight time (landed members)",
         "minutes",
@@ -1020,7 +1164,14 @@ fn distributions_page(data: &ReportData) -> Canvas {
         "Landing dispersion (landed members), km east and north of the mean landing point",
     );
     let Some(d) = &data.dispersion else {
-        c.text(ax.x, ax.y + ax.h / 2.0, BuiltinFont::Helvetica, 9.0, GREY, "no dispersion: fewer than two members landed");
+        c.text(
+            ax.x,
+            ax.y + ax.h / 2.0,
+            BuiltinFont::Helvetica,
+            9.0,
+            GREY,
+            "no dispersion: fewer than two members landed",
+        );
         return c;
     };
     let proj = LocalProjection::new(d.mean.lat, d.mean.lon);
@@ -1034,7 +1185,10 @@ fn distributions_page(data: &ReportData) -> Canvas {
         })
         .collect();
     // Half-span: the farthest point or the 95 % ellipse, whichever is larger.
-    let mut half = pts.iter().map(|(x, y)| x.abs().max(y.abs())).fold(0.0, f64::max);
+    let mut half = pts
+        .iter()
+        .map(|(x, y)| x.abs().max(y.abs()))
+        .fold(0.0, f64::max);
     for e in &d.ellipses {
         half = half.max(e.semi_major_m / 1000.0);
     }
@@ -1055,17 +1209,49 @@ fn distributions_page(data: &ReportData) -> Canvas {
         let (x0, y0) = to(-half, t);
         let (x1, y1) = to(half, t);
         c.polyline(&[(x0, y0), (x1, y1)]);
-        let dec = if tick >= 1.0 { 0 } else { (-tick.log10()).ceil() as usize };
+        let dec = if tick >= 1.0 {
+            0
+        } else {
+            (-tick.log10()).ceil() as usize
+        };
         let (lx, _) = to(t, -half);
-        c.text_centred(lx, ax.y - 11.0, BuiltinFont::Helvetica, 7.0, BLACK, &format!("{t:.dec$}"));
+        c.text_centred(
+            lx,
+            ax.y - 11.0,
+            BuiltinFont::Helvetica,
+            7.0,
+            BLACK,
+            &format!("{t:.dec$}"),
+        );
         let (_, ly) = to(-half, t);
-        c.text_right(ax.x - 4.0, ly - 2.5, BuiltinFont::Helvetica, 7.0, BLACK, &format!("{t:.dec$}"));
+        c.text_right(
+            ax.x - 4.0,
+            ly - 2.5,
+            BuiltinFont::Helvetica,
+            7.0,
+            BLACK,
+            &format!("{t:.dec$}"),
+        );
         t += tick;
     }
     c.stroke(BLACK, 0.6);
     c.rect(ax.x, ax.y, ax.w, ax.h, PaintMode::Stroke);
-    c.text_centred(ax.x + ax.w / 2.0, ax.y - 22.0, BuiltinFont::Helvetica, 7.5, BLACK, "km east");
-    c.text_right(ax.x - 20.0, ax.y + ax.h + 4.0, BuiltinFont::Helvetica, 7.5, BLACK, "km north");
+    c.text_centred(
+        ax.x + ax.w / 2.0,
+        ax.y - 22.0,
+        BuiltinFont::Helvetica,
+        7.5,
+        BLACK,
+        "km east",
+    );
+    c.text_right(
+        ax.x - 20.0,
+        ax.y + ax.h + 4.0,
+        BuiltinFont::Helvetica,
+        7.5,
+        BLACK,
+        "km north",
+    );
     c.save();
     c.clip_rect(ax.x, ax.y, ax.w, ax.h);
     c.fill((0.25, 0.35, 0.6));
@@ -1074,7 +1260,11 @@ fn distributions_page(data: &ReportData) -> Canvas {
         c.rect(px - 0.9, py - 0.9, 1.8, 1.8, PaintMode::Fill);
     }
     for e in &d.ellipses {
-        let colour = if e.level < 0.75 { (0.9, 0.5, 0.0) } else { NOGO_RED };
+        let colour = if e.level < 0.75 {
+            (0.9, 0.5, 0.0)
+        } else {
+            NOGO_RED
+        };
         // Major axis along azimuth az (clockwise from north): unit vector (sin az, cos az) in
         // (east, north); the minor axis is perpendicular, (cos az, −sin az).
         let az = e.azimuth_deg.to_radians();
@@ -1092,7 +1282,12 @@ fn distributions_page(data: &ReportData) -> Canvas {
     c.fill(BLACK);
     let (mx, my) = to(0.0, 0.0);
     c.polygon(
-        &[vec![(mx - 3.0, my), (mx, my + 3.0), (mx + 3.0, my), (mx, my - 3.0)]],
+        &[vec![
+            (mx - 3.0, my),
+            (mx, my + 3.0),
+            (mx + 3.0, my),
+            (mx, my - 3.0),
+        ]],
         PaintMode::Fill,
     );
     c.restore();
@@ -1148,7 +1343,10 @@ fn provenance_pages(data: &ReportData) -> Vec<Canvas> {
         BLACK,
         &p.command_line.join(" "),
     );
-    for (title, files) in [("Inputs (SHA-256)", &p.inputs), ("Outputs (SHA-256)", &p.outputs)] {
+    for (title, files) in [
+        ("Inputs (SHA-256)", &p.inputs),
+        ("Outputs (SHA-256)", &p.outputs),
+    ] {
         f.gap(3.0);
         f.line(MARGIN, BuiltinFont::HelveticaBold, 8.0, BLACK, title);
         if files.is_empty() {
@@ -1160,11 +1358,26 @@ fn provenance_pages(data: &ReportData) -> Vec<Canvas> {
             let room = ((CONTENT_W / (0.6 * 6.5)) as usize).saturating_sub(head.chars().count());
             let path: Vec<char> = h.path.chars().collect();
             let mut chunks = path.chunks(room.max(10));
-            let first: String = chunks.next().map(|c| c.iter().collect()).unwrap_or_default();
-            f.line(MARGIN, BuiltinFont::Courier, 6.5, BLACK, &format!("{head}{first}"));
+            let first: String = chunks
+                .next()
+                .map(|c| c.iter().collect())
+                .unwrap_or_default();
+            f.line(
+                MARGIN,
+                BuiltinFont::Courier,
+                6.5,
+                BLACK,
+                &format!("{head}{first}"),
+            );
             for rest in chunks {
                 let s: String = rest.iter().collect();
-                f.line(MARGIN, BuiltinFont::Courier, 6.5, BLACK, &format!("{}{s}", col("", head.chars().count())));
+                f.line(
+                    MARGIN,
+                    BuiltinFont::Courier,
+                    6.5,
+                    BLACK,
+                    &format!("{}{s}", col("", head.chars().count())),
+                );
             }
         }
     }
@@ -1182,17 +1395,30 @@ fn provenance_pages(data: &ReportData) -> Vec<Canvas> {
         None => f.line(MARGIN, BuiltinFont::Helvetica, 8.0, GREY, "no nominal path"),
         Some(n) => {
             let lw = 190.0;
-            f.field("(1) Balloon identification", &data.texts.balloon_identification, lw, 8.0);
+            f.field(
+                "(1) Balloon identification",
+                &data.texts.balloon_identification,
+                lw,
+                8.0,
+            );
             f.field("(2) Launch date and time", &n.launch_time, lw, 8.0);
             f.field(
                 "(3) Launch site",
-                &format!("{}, {:.0} m MSL", fmt_latlon(n.launch_lat, n.launch_lon), n.launch_alt_m),
+                &format!(
+                    "{}, {:.0} m MSL",
+                    fmt_latlon(n.launch_lat, n.launch_lon),
+                    n.launch_alt_m
+                ),
                 lw,
                 8.0,
             );
             f.field(
-                "(4) Highest altitude (burst)",
-                &format!("{:.0} m MSL ({:.0} ft)", n.max_altitude_m, n.max_altitude_m / 0.3048),
+                "(4) Highest altitude (no float)",
+                &format!(
+                    "{:.0} m MSL ({:.0} ft)",
+                    n.max_altitude_m,
+                    n.max_altitude_m / 0.3048
+                ),
                 lw,
                 8.0,
             );
@@ -1210,29 +1436,38 @@ fn provenance_pages(data: &ReportData) -> Vec<Canvas> {
                 None => "not reached".to_string(),
             };
             f.field("Time to 60,000 ft", &t60, lw, 8.0);
-            f.field("(7) Duration of flight", &fmt_duration(n.duration_s), lw, 8.0);
             f.field(
-                "(8) Forecast impact",
-                &format!("{} at {}", n.impact_time, fmt_latlon(n.impact_lat, n.impact_lon)),
+                "(7) Duration of flight",
+                &fmt_duration(n.duration_s),
                 lw,
                 8.0,
             );
-            if let Some(d) = &data.dispersion {
-                if let Some(e95) = d.ellipses.iter().find(|e| e.level > 0.9) {
-                    f.field(
-                        "Impact area (ensemble)",
-                        &format!(
-                            "mean {}, {:.0} % ellipse {:.1} x {:.1} km, major axis {:.0}° from north",
-                            fmt_latlon(d.mean.lat, d.mean.lon),
-                            e95.level * 100.0,
-                            2.0 * e95.semi_major_m / 1000.0,
-                            2.0 * e95.semi_minor_m / 1000.0,
-                            e95.azimuth_deg
-                        ),
-                        lw,
-                        8.0,
-                    );
-                }
+            f.field(
+                "(8) Forecast impact",
+                &format!(
+                    "{} at {}",
+                    n.impact_time,
+                    fmt_latlon(n.impact_lat, n.impact_lon)
+                ),
+                lw,
+                8.0,
+            );
+            if let Some(d) = &data.dispersion
+                && let Some(e95) = d.ellipses.iter().find(|e| e.level > 0.9)
+            {
+                f.field(
+                    "Impact area (ensemble)",
+                    &format!(
+                        "mean {}, {:.0} % ellipse {:.1} x {:.1} km, major axis {:.0}° from north",
+                        fmt_latlon(d.mean.lat, d.mean.lon),
+                        e95.level * 100.0,
+                        2.0 * e95.semi_major_m / 1000.0,
+                        2.0 * e95.semi_minor_m / 1000.0,
+                        e95.azimuth_deg
+                    ),
+                    lw,
+                    8.0,
+                );
             }
             f.field("(5) Forecast trajectory", "", lw, 8.0);
             f.line(
@@ -1240,7 +1475,13 @@ fn provenance_pages(data: &ReportData) -> Vec<Canvas> {
                 BuiltinFont::CourierBold,
                 7.0,
                 BLACK,
-                &format!("{}{}{}{}", col("time (UTC)", 23), col("after launch", 14), col("position", 28), "altitude m MSL"),
+                &format!(
+                    "{}{}{}{}",
+                    col("time (UTC)", 23),
+                    col("after launch", 14),
+                    col("position", 28),
+                    "altitude m MSL"
+                ),
             );
             for w in &n.waypoints {
                 f.line(
@@ -1269,7 +1510,14 @@ fn provenance_pages(data: &ReportData) -> Vec<Canvas> {
     }
 
     f.section("Compliance statement");
-    f.para(MARGIN, CONTENT_W, BuiltinFont::Helvetica, 9.0, BLACK, &data.texts.compliance_statement);
+    f.para(
+        MARGIN,
+        CONTENT_W,
+        BuiltinFont::Helvetica,
+        9.0,
+        BLACK,
+        &data.texts.compliance_statement,
+    );
     f.gap(4.0);
     f.field("Operator", &data.texts.operator, 80.0, 9.0);
     f.field("Organization", &data.texts.organization, 80.0, 9.0);
@@ -1350,7 +1598,9 @@ pub fn render_pdf(data: &ReportData) -> crate::Result<Vec<u8>> {
 fn fix_document_id(mut bytes: Vec<u8>) -> crate::Result<Vec<u8>> {
     let key = b"/ID";
     let Some(pos) = bytes.windows(key.len()).rposition(|w| w == key) else {
-        return Err(crate::Error::Internal("printpdf wrote no /ID in the trailer".into()));
+        return Err(crate::Error::Internal(
+            "printpdf wrote no /ID in the trailer".into(),
+        ));
     };
     // Find the two literal strings "( ... )" after /ID.
     let mut spans = Vec::new();
@@ -1368,7 +1618,9 @@ fn fix_document_id(mut bytes: Vec<u8>) -> crate::Result<Vec<u8>> {
         i += 1;
     }
     if spans.len() != 2 {
-        return Err(crate::Error::Internal("unexpected /ID form in printpdf output".into()));
+        return Err(crate::Error::Internal(
+            "unexpected /ID form in printpdf output".into(),
+        ));
     }
     for &(s, e) in &spans {
         for b in &mut bytes[s..e] {
