@@ -323,6 +323,9 @@ fn a_long_zone_table_continues_on_the_next_page_and_keeps_every_zone() {
         data.zones.push(z);
     }
     let pdf = render_pdf(&data).unwrap();
+    if let Some(sample) = std::env::var_os("HABRISK_REPORT_SAMPLE_DIR") {
+        std::fs::write(Path::new(&sample).join("report-many-zones.pdf"), &pdf).unwrap();
+    }
     let Some(text) = pdftotext(&pdf, dir.path()) else {
         return;
     };
@@ -547,4 +550,37 @@ fn the_prelaunch_notice_times_60000_ft_by_pressure_altitude_or_geometric_height(
         PrelaunchNotice::from_data(&low).unwrap().time_to_60000ft_s,
         None
     );
+}
+
+#[test]
+fn write_report_files_hashes_every_output_and_the_archive_verifies() {
+    use habrisk::report::write_report_files;
+    let parent = tempfile::tempdir().unwrap();
+    let target = parent.path().join("run");
+    let out = OutputDir::create(&target, false).unwrap();
+    out.write("summary.json", "{\"decision\":\"NO-GO\"}\n")
+        .unwrap();
+    let mut data = fake_data(Decision::NoGo, false);
+    data.provenance.inputs.clear(); // the made-up inputs do not exist on disk
+    let m = write_report_files(&out, &mut data, &["summary.json"]).unwrap();
+    out.commit().unwrap();
+    let names: Vec<&str> = m.outputs.iter().map(|o| o.path.as_str()).collect();
+    assert_eq!(
+        names,
+        [
+            "summary.json",
+            "landings.geojson",
+            "paths.kml",
+            "report.pdf"
+        ]
+    );
+    assert_eq!(data.provenance.outputs.len(), 3);
+    let read = Manifest::read(&target).unwrap();
+    assert_eq!(read, m);
+    assert!(verify_outputs(&target, parent.path(), &read).is_empty());
+    // The PDF lists the hash of summary.json.
+    let pdf = std::fs::read(target.join("report.pdf")).unwrap();
+    if let Some(text) = pdftotext(&pdf, parent.path()) {
+        assert!(text.contains(&m.outputs[0].sha256));
+    }
 }

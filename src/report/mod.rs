@@ -1,6 +1,7 @@
 //! The report writers of an assessment, fed by plain data ([`ReportData`]): `report.pdf`
 //! ([`render_pdf`]), `paths.kml` ([`paths_kml`]), `landings.geojson` ([`landings_geojson`]),
-//! `manifest.json` and its checks ([`manifest`]), and the atomic output folder ([`OutputDir`]).
+//! `manifest.json` and its checks ([`manifest`]), the atomic output folder ([`OutputDir`]) and
+//! [`write_report_files`], which writes them all in the order their hashes need.
 //! Nothing here runs the ensemble or computes a decision.
 
 pub mod geojson;
@@ -10,6 +11,7 @@ pub mod map;
 pub mod model;
 pub mod output;
 pub mod pdf;
+pub mod write;
 
 pub use geojson::landings_geojson;
 pub use kml::paths_kml;
@@ -23,3 +25,4 @@ pub use model::{
 };
 pub use output::OutputDir;
 pub use pdf::render_pdf;
+pub use write::write_report_files;

@@ -486,17 +486,17 @@ fn decision_pages(data: &ReportData) -> Vec<Canvas> {
     f.field("Operator", &data.texts.operator, lw, 9.0);
     f.field("Organization", &data.texts.organization, lw, 9.0);
 
-    // The zone table, Courier 7.5 pt: 4.5 pt per character, 114 characters across.
+    // The zone table, Courier 7.2 pt: 4.32 pt per character, 118 characters across.
     f.section("Zones");
-    let size = 7.5;
-    const W: [usize; 7] = [20, 11, 10, 25, 25, 9, 13];
+    let size = 7.2;
+    const W: [usize; 7] = [20, 11, 10, 25, 25, 15, 12];
     let header = [
         "zone id",
         "kind",
         "threshold",
         "entry p [lo, hi]",
         "landing p [lo, hi]",
-        "bound",
+        "bounds lo/hi",
         "decision",
     ];
     let row_text = |cells: [&str; 7]| -> String {
@@ -508,6 +508,20 @@ fn decision_pages(data: &ReportData) -> Vec<Canvas> {
     };
     let table_row = |f: &mut Flow, cells: [&str; 7], bold: bool, decision: Option<Decision>| {
         let lead = size * 1.45;
+        if f.y - lead < BOTTOM {
+            // Continue the table on a new page under a repeated header.
+            f.new_page();
+            let y = f.y - size;
+            f.page().text(
+                MARGIN,
+                y,
+                BuiltinFont::CourierBold,
+                size,
+                BLACK,
+                &row_text(header),
+            );
+            f.y -= lead;
+        }
         let y = f.need(lead) - size;
         let font = if bold {
             BuiltinFont::CourierBold
@@ -552,7 +566,7 @@ fn decision_pages(data: &ReportData) -> Vec<Canvas> {
             f.line(MARGIN, BuiltinFont::Courier, size, BLACK, &z.id);
         }
         let thr = format!("{:.4}", z.threshold);
-        let bound = format!("{:.4}", z.bound);
+        let bound = format!("{:.4}/{:.4}", z.lower_bound, z.bound);
         table_row(
             &mut f,
             [
@@ -582,7 +596,7 @@ fn decision_pages(data: &ReportData) -> Vec<Canvas> {
         BuiltinFont::Helvetica,
         8.0,
         BLACK,
-        "* the zone's event: entry for a restricted airspace, landing for a no-landing zone. \"bound\" is the one-sided upper confidence bound of that event counting the unknown members as hits (GO needs bound <= threshold); NO-GO is shown when the lower bound on the hits alone exceeds the threshold.",
+        "* the zone's event: entry for a restricted airspace, landing for a no-landing zone. \"bounds lo/hi\" are one-sided confidence bounds of that event at the per-zone level: the lower bound on the hits alone and the upper bound counting every member of unknown fate as a hit. A zone is GO when hi <= threshold, NO-GO when lo > threshold, INCONCLUSIVE otherwise.",
     );
     f.gap(3.0);
     f.para(

@@ -1,0 +1,51 @@
+//! Writing the report files of one assessment into an [`OutputDir`] in the order their hashes
+//! need: the files the caller already wrote (summary, CSVs), then `landings.geojson` and
+//! `paths.kml`; their hashes go into the PDF's provenance; then `report.pdf`; last
+//! `manifest.json` with the hash of every output (the PDF included, the manifest itself not).
+
+use crate::report::manifest::{Manifest, sha256_file, write_manifest};
+use crate::report::model::{FileHash, ReportData};
+use crate::report::{OutputDir, landings_geojson, paths_kml, render_pdf};
+
+/// File names of DESIGN.md's `assess` outputs written here.
+pub const REPORT_PDF: &str = "report.pdf";
+pub const PATHS_KML: &str = "paths.kml";
+pub const LANDINGS_GEOJSON: &str = "landings.geojson";
+
+/// Write `landings.geojson`, `paths.kml`, `report.pdf` and `manifest.json` into `out`.
+/// `earlier` names the files the caller has already written into `out.path()` (e.g.
+/// `summary.json`, `zones.csv`, `members.csv`), in the order the manifest should list them.
+/// Replaces `data.provenance.outputs` with the hashes of the files written before the PDF.
+pub fn write_report_files(
+    out: &OutputDir,
+    data: &mut ReportData,
+    earlier: &[&str],
+) -> crate::Result<Manifest> {
+    out.write(LANDINGS_GEOJSON, landings_geojson(data))?;
+    out.write(PATHS_KML, paths_kml(data))?;
+    let mut outputs = Vec::new();
+    for name in earlier.iter().chain([LANDINGS_GEOJSON, PATHS_KML].iter()) {
+        outputs.push(FileHash {
+            role: "output".to_string(),
+            path: (*name).to_string(),
+            sha256: sha256_file(&out.path().join(name))?,
+        });
+    }
+    data.provenance.outputs = outputs.clone();
+    let pdf = render_pdf(data)?;
+    out.write(REPORT_PDF, &pdf)?;
+    outputs.push(FileHash {
+        role: "output".to_string(),
+        path: REPORT_PDF.to_string(),
+        sha256: crate::report::manifest::sha256_hex(&pdf),
+    });
+    let manifest = Manifest {
+        version: data.provenance.version.clone(),
+        command_line: data.provenance.command_line.clone(),
+        seed: data.provenance.seed,
+        inputs: data.provenance.inputs.clone(),
+        outputs,
+    };
+    write_manifest(out.path(), &manifest)?;
+    Ok(manifest)
+}
