@@ -108,6 +108,10 @@ impl Extent {
             y_max: self.y_max + margin,
         }
     }
+    /// Grown on every side by `f` times the larger of width and height.
+    pub fn grown_by_fraction(&self, f: f64) -> Extent {
+        self.grown(f * self.width().max(self.height()))
+    }
     /// Whether (x, y) lies inside.
     pub fn contains(&self, x: f64, y: f64) -> bool {
         x >= self.x_min && x <= self.x_max && y >= self.y_min && y <= self.y_max
@@ -189,6 +193,44 @@ impl MapView {
             },
         }
     }
+}
+
+/// The parts of a polyline (projected metres) near `extent`: runs of consecutive segments whose
+/// bounding box meets the extent. Drawing only these keeps a world basemap from filling the PDF
+/// with lines nobody sees (the PDF clip hides the rest).
+pub fn runs_near(points: &[(f64, f64)], extent: &Extent) -> Vec<Vec<(f64, f64)>> {
+    let mut runs = Vec::new();
+    let mut run: Vec<(f64, f64)> = Vec::new();
+    for w in points.windows(2) {
+        let (a, b) = (w[0], w[1]);
+        let seg = Extent {
+            x_min: a.0.min(b.0),
+            x_max: a.0.max(b.0),
+            y_min: a.1.min(b.1),
+            y_max: a.1.max(b.1),
+        };
+        if seg.intersects(extent) {
+            if run.is_empty() {
+                run.push(a);
+            }
+            run.push(b);
+        } else if !run.is_empty() {
+            runs.push(std::mem::take(&mut run));
+        }
+    }
+    if run.len() >= 2 {
+        runs.push(run);
+    }
+    runs
+}
+
+/// Whether any corner-to-corner box of `points` meets `extent` (for skipping far zones).
+pub fn bbox_meets(points: impl IntoIterator<Item = (f64, f64)>, extent: &Extent) -> bool {
+    let mut e = Extent::empty();
+    for p in points {
+        e.add(p);
+    }
+    !e.is_empty() && e.intersects(extent)
 }
 
 /// A "nice" step (1, 2 or 5 × 10^n) close to `span / target_count`.
@@ -529,6 +571,30 @@ mod tests {
             "{}",
             h.max_per_cell
         );
+    }
+
+    #[test]
+    fn runs_near_keeps_only_segments_near_the_extent() {
+        let e = Extent {
+            x_min: 0.0,
+            x_max: 10.0,
+            y_min: 0.0,
+            y_max: 10.0,
+        };
+        // In, out far away, back in: two runs.
+        let pts = [
+            (1.0, 1.0),
+            (2.0, 2.0),
+            (50.0, 50.0),
+            (60.0, 60.0),
+            (3.0, 3.0),
+            (4.0, 4.0),
+        ];
+        let runs = runs_near(&pts, &e);
+        assert_eq!(runs.len(), 2);
+        assert_eq!(runs[0], vec![(1.0, 1.0), (2.0, 2.0), (50.0, 50.0)]);
+        assert_eq!(runs[1], vec![(60.0, 60.0), (3.0, 3.0), (4.0, 4.0)]);
+        assert!(runs_near(&[(20.0, 20.0), (30.0, 30.0)], &e).is_empty());
     }
 
     #[test]

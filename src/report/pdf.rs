@@ -14,7 +14,8 @@ use printpdf::{
 
 use crate::outcome::{Decision, EventEstimate, FlightStatus, ZoneKind};
 use crate::report::map::{
-    HeatMap, LocalProjection, MapView, graticule_step_deg, nice_step, scale_bar_m,
+    HeatMap, LocalProjection, MapView, bbox_meets, graticule_step_deg, nice_step, runs_near,
+    scale_bar_m,
 };
 use crate::report::model::{PrelaunchNotice, ReportData};
 
@@ -644,6 +645,20 @@ fn fmt_deg(v: f64, step: f64, pos: char, neg: char) -> String {
     format!("{:.*}°{}", dec, v.abs(), if v >= 0.0 { pos } else { neg })
 }
 
+/// At most about `max` evenly spaced samples of a path for drawing, always with its last one
+/// (a line of a few hundred points is smooth at map scale; the KML keeps every point).
+fn thinned(
+    path: &[crate::report::model::PathSample],
+    max: usize,
+) -> impl Iterator<Item = &crate::report::model::PathSample> {
+    let step = path.len().div_ceil(max.max(1)).max(1);
+    let last = path.len().saturating_sub(1);
+    path.iter()
+        .enumerate()
+        .filter(move |(i, _)| i % step == 0 || *i == last)
+        .map(|(_, p)| p)
+}
+
 /// The map page and the heat-map image it uses.
 fn map_page(data: &ReportData) -> (Canvas, RawImage) {
     let view = MapView::fit(data, f64::from(MAP_W / MAP_H));
@@ -720,10 +735,29 @@ fn map_page(data: &ReportData) -> (Canvas, RawImage) {
 
     // Basemap.
     c.stroke(GREY, 0.6);
+    let near = e.grown_by_fraction(0.02);
     for l in &data.basemap {
-        let pts: Vec<(f32, f32)> = l.coords().map(|p| frame.xy(p.y, p.x)).collect();
-        c.polyline(&pts);
+        let m: Vec<(f64, f64)> = l.coords().map(|p| proj.forward(p.y, p.x)).collect();
+        for run in runs_near(&m, &near) {
+            let pts: Vec<(f32, f32)> = run.iter().map(|&(x, y)| frame.xy_m(x, y)).collect();
+            c.polyline(&pts);
+        }
     }
+    // Zones far outside the map are not drawn at all.
+    let shown: Vec<&crate::report::model::ZoneOutline> = data
+        .zone_outlines
+        .iter()
+        .filter(|z| {
+            bbox_meets(
+                z.footprint
+                    .0
+                    .iter()
+                    .flat_map(|p| p.exterior().coords())
+                    .map(|c| proj.forward(c.y, c.x)),
+                &near,
+            )
+        })
+        .collect();
 
     // Zones: translucent fill, solid outline.
     let rings_of = |z: &crate::report::model::ZoneOutline| -> Vec<Vec<(f32, f32)>> {
@@ -743,7 +777,7 @@ fn map_page(data: &ReportData) -> (Canvas, RawImage) {
     };
     c.save();
     c.graphics_state(GS_ZONE_FILL);
-    for z in &data.zone_outlines {
+    for z in &shown {
         c.fill(match z.kind {
             ZoneKind::RestrictedAirspace => RESTRICTED,
             ZoneKind::NoLanding => NO_LANDING,
@@ -751,7 +785,7 @@ fn map_page(data: &ReportData) -> (Canvas, RawImage) {
         c.polygon(&rings_of(z), PaintMode::Fill);
     }
     c.restore();
-    for z in &data.zone_outlines {
+    for z in &shown {
         c.stroke(
             match z.kind {
                 ZoneKind::RestrictedAirspace => RESTRICTED,
@@ -767,14 +801,12 @@ fn map_page(data: &ReportData) -> (Canvas, RawImage) {
     c.graphics_state(GS_SAMPLE);
     c.stroke(SAMPLE, 0.5);
     for p in &data.sample_paths {
-        let pts: Vec<(f32, f32)> = p.iter().map(|s| frame.xy(s.lat, s.lon)).collect();
+        let pts: Vec<(f32, f32)> = thinned(p, 400).map(|s| frame.xy(s.lat, s.lon)).collect();
         c.polyline(&pts);
     }
     c.restore();
     c.stroke(WHITE, 2.6);
-    let nominal: Vec<(f32, f32)> = data
-        .nominal_path
-        .iter()
+    let nominal: Vec<(f32, f32)> = thinned(&data.nominal_path, 2000)
         .map(|s| frame.xy(s.lat, s.lon))
         .collect();
     c.polyline(&nominal);
@@ -814,7 +846,7 @@ fn map_page(data: &ReportData) -> (Canvas, RawImage) {
 
     // Zone labels just inside the top of each zone's bounding box (clear of the landing core,
     // which the centre often is), kept inside the map.
-    for z in &data.zone_outlines {
+    for z in &shown {
         use geo::BoundingRect;
         if let Some(r) = z.footprint.bounding_rect() {
             let (x0, y0) = frame.xy(r.min().y, r.min().x);
