@@ -200,7 +200,7 @@ fn a_report_on_real_dc_zones_basemap_and_umd_tracks_renders_small_and_names_ever
     };
     let pdf = render_pdf(&data).unwrap();
     // The world basemap is cut to the map: the file stays small.
-    assert!(pdf.len() < 1_500_000, "{} bytes", pdf.len());
+    assert!(pdf.len() < 600_000, "{} bytes", pdf.len());
     assert_eq!(pdf, render_pdf(&data).unwrap());
     if let Some(dir) = std::env::var_os("HABRISK_REPORT_SAMPLE_DIR") {
         std::fs::write(Path::new(&dir).join("report-real.pdf"), &pdf).unwrap();

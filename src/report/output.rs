@@ -7,6 +7,9 @@ use std::path::{Path, PathBuf};
 
 use crate::Error;
 
+/// Distinguishes output folders started by one process (with the process id, a unique name).
+static SEQUENCE: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+
 /// An output folder being written.
 #[derive(Debug)]
 pub struct OutputDir {
@@ -36,9 +39,10 @@ impl OutputDir {
             _ => PathBuf::from("."),
         };
         std::fs::create_dir_all(&parent).map_err(|e| Error::io(parent.display(), e))?;
-        let temp = parent.join(format!(".{name}.habrisk-tmp-{}", std::process::id()));
+        let seq = SEQUENCE.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        let temp = parent.join(format!(".{name}.habrisk-tmp-{}-{seq}", std::process::id()));
         if temp.exists() {
-            // A leftover of a crashed run with the same process id.
+            // A leftover of a crashed run that had the same process id.
             std::fs::remove_dir_all(&temp).map_err(|e| Error::io(temp.display(), e))?;
         }
         std::fs::create_dir(&temp).map_err(|e| Error::io(temp.display(), e))?;
