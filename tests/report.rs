@@ -208,6 +208,10 @@ fn fake_data(decision: Decision, synthetic: bool) -> ReportData {
             ),
             ("thermal model".into(), "enabled".into()),
             (
+                "uncertainty: ballistic coefficient of the parachute and payload".into(),
+                "relative sd 0.05 (normal), one draw per member".into(),
+            ),
+            (
                 "uncertainty: gas mass".into(),
                 "relative sd 0.02 (normal)".into(),
             ),

@@ -314,9 +314,16 @@ impl Flow {
     }
     /// A "label: value" line with the value wrapped in its column.
     fn field(&mut self, label: &str, value: &str, label_w: f32, size: f32) {
-        let lines = wrap(value, BuiltinFont::Helvetica, size, CONTENT_W - label_w);
         let lead = size * 1.3;
         let mut first = true;
+        if text_width(label, BuiltinFont::HelveticaBold, size) > label_w - 4.0 {
+            // A label too long for its column gets a line of its own.
+            for l in wrap(label, BuiltinFont::HelveticaBold, size, CONTENT_W) {
+                self.line(MARGIN, BuiltinFont::HelveticaBold, size, BLACK, &l);
+            }
+            first = false;
+        }
+        let lines = wrap(value, BuiltinFont::Helvetica, size, CONTENT_W - label_w);
         for l in lines {
             let y = self.need(lead) - size;
             if first {
