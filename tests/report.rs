@@ -588,3 +588,35 @@ fn write_report_files_hashes_every_output_and_the_archive_verifies() {
         assert!(text.contains(&m.outputs[0].sha256));
     }
 }
+
+#[test]
+fn a_report_of_100000_members_stays_a_small_file() {
+    let mut data = fake_data(Decision::Go, false);
+    let mut rng = SplitMix(11);
+    data.landings = (0..100_000u64)
+        .map(|m| LandingPoint {
+            member: m,
+            lat: 39.08 + 0.05 * rng.normal(),
+            lon: -76.35 + 0.07 * rng.normal(),
+            status: if m % 10 == 0 {
+                FlightStatus::MaxTime
+            } else {
+                FlightStatus::Landed
+            },
+            time: "2024-01-01T03:20:00Z".into(),
+        })
+        .collect();
+    data.sample_paths = (0..100)
+        .map(|i| path(0.004 * (i as f64 - 50.0), 29_000.0 + 20.0 * i as f64))
+        .collect();
+    data.burst_altitudes_m = (0..100_000)
+        .map(|_| 30_000.0 + 1_500.0 * rng.normal())
+        .collect();
+    data.flight_times_s = (0..90_000)
+        .map(|_| 8_400.0 + 600.0 * rng.normal())
+        .collect();
+    let t0 = std::time::Instant::now();
+    let pdf = render_pdf(&data).unwrap();
+    eprintln!("100 000 members: {} bytes in {:?}", pdf.len(), t0.elapsed());
+    assert!(pdf.len() < 2_000_000, "{} bytes", pdf.len());
+}

@@ -652,6 +652,15 @@ fn fmt_deg(v: f64, step: f64, pos: char, neg: char) -> String {
     format!("{:.*}°{}", dec, v.abs(), if v >= 0.0 { pos } else { neg })
 }
 
+/// Most point marks drawn in one plot: beyond this the marks merge anyway and the PDF grows.
+const MAX_MARKS: usize = 5_000;
+
+/// Every k-th item, k chosen so at most about `max` remain (deterministic thinning).
+fn evenly<T>(items: &[T], max: usize) -> impl Iterator<Item = &T> {
+    let step = items.len().div_ceil(max.max(1)).max(1);
+    items.iter().step_by(step)
+}
+
 /// At most about `max` evenly spaced samples of a path for drawing, always with its last one
 /// (a line of a few hundred points is smooth at map scale; the KML keeps every point).
 fn thinned(
@@ -822,11 +831,12 @@ fn map_page(data: &ReportData) -> (Canvas, RawImage) {
 
     // Members of unknown fate: their last known position as small orange crosses.
     c.stroke((0.95, 0.45, 0.0), 0.8);
-    for l in data
+    let unknown: Vec<_> = data
         .landings
         .iter()
         .filter(|l| l.status != FlightStatus::Landed)
-    {
+        .collect();
+    for l in evenly(&unknown, MAX_MARKS) {
         let (x, y) = frame.xy(l.lat, l.lon);
         c.polyline(&[(x - 2.0, y - 2.0), (x + 2.0, y + 2.0)]);
         c.polyline(&[(x - 2.0, y + 2.0), (x + 2.0, y - 2.0)]);
@@ -1308,7 +1318,7 @@ fn distributions_page(data: &ReportData) -> Canvas {
     c.save();
     c.clip_rect(ax.x, ax.y, ax.w, ax.h);
     c.fill((0.25, 0.35, 0.6));
-    for &(x, y) in &pts {
+    for &(x, y) in evenly(&pts, MAX_MARKS) {
         let (px, py) = to(x, y);
         c.rect(px - 0.9, py - 0.9, 1.8, 1.8, PaintMode::Fill);
     }
@@ -1352,9 +1362,14 @@ fn distributions_page(data: &ReportData) -> Canvas {
         8.0,
         BLACK,
         &format!(
-            "Mean landing point {} (diamond), {} members landed.",
+            "Mean landing point {} (diamond), {} members landed{}.",
             fmt_latlon(d.mean.lat, d.mean.lon),
-            d.n
+            d.n,
+            if pts.len() > MAX_MARKS {
+                format!("; every {}th shown", pts.len().div_ceil(MAX_MARKS))
+            } else {
+                String::new()
+            }
         ),
     );
     for e in &d.ellipses {
