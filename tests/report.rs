@@ -341,7 +341,8 @@ fn a_long_zone_table_continues_on_the_next_page_and_keeps_every_zone() {
 
 #[test]
 fn kml_parses_and_has_every_member_zone_and_path() {
-    let data = fake_data(Decision::Go, false);
+    let mut data = fake_data(Decision::Go, false);
+    data.zone_outlines[1].name = "Chesapeake Bay & <tidal rivers>".into();
     let kml = paths_kml(&data);
     let mut reader = quick_xml::Reader::from_str(&kml);
     let mut placemarks = 0;

@@ -57,7 +57,8 @@ pub fn paths_kml(data: &ReportData) -> String {
             ""
         }
     );
-    // Styles: KML colours are aabbggrr.
+    // Styles: KML colours are aabbggrr. Element order inside a Placemark follows the KML 2.2
+    // schema (name, description, TimePrimitive, styleUrl, geometry).
     for (id, line, poly, width) in [
         ("nominal", "ff000000", "00000000", 3.0),
         ("sample", "602080ff", "00000000", 1.0),
@@ -147,7 +148,7 @@ pub fn paths_kml(data: &ReportData) -> String {
         };
         let _ = writeln!(
             k,
-            "<Placemark><name>member {}</name><description>{} {}</description><styleUrl>#{style}</styleUrl><TimeStamp><when>{}</when></TimeStamp><Point><coordinates>{:.6},{:.6},0</coordinates></Point></Placemark>",
+            "<Placemark><name>member {}</name><description>{} {}</description><TimeStamp><when>{}</when></TimeStamp><styleUrl>#{style}</styleUrl><Point><coordinates>{:.6},{:.6},0</coordinates></Point></Placemark>",
             l.member,
             l.status.as_str(),
             esc(&l.time),
