@@ -310,6 +310,12 @@ fn the_pdf_text_names_the_decision_every_zone_and_the_synthetic_warning() {
         text.contains("SYNTHETIC WEATHER — NOT VALID FOR A FLIGHT DECISION"),
         "{text}"
     );
+    // DESIGN.md's wording, in every page's footer.
+    assert_eq!(
+        text.matches("synthetic weather — not valid for a flight decision")
+            .count(),
+        4
+    );
 }
 
 #[test]

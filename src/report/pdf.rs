@@ -1616,7 +1616,7 @@ pub fn render_pdf(data: &ReportData) -> crate::Result<Vec<u8>> {
         data.decision.as_str(),
         data.seed,
         if data.synthetic_weather {
-            "SYNTHETIC WEATHER - not valid for a flight decision".to_string()
+            "synthetic weather — not valid for a flight decision".to_string()
         } else {
             format!("launch {}", data.launch.time)
         }
