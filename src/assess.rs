@@ -127,7 +127,7 @@ struct PhysicalModels {
 
 impl ProfileModels for PhysicalModels {
     fn ascent(&self, d: &MemberDraw) -> Box<dyn VerticalModel> {
-        Box::new(self.balloon.ascent(&crate::physics::ascent::AscentDraw {
+        Box::new(self.balloon.ascent(&crate::physics::balloon::AscentDraw {
             gas_mass_factor: d.gas_mass_factor,
             drag_scale: d.drag_scale,
             burst_diameter_m: self.balloon.nominal_burst_diameter_m() * d.burst_diameter_factor,
@@ -429,7 +429,7 @@ pub fn assess(
         seed,
         confidence,
         profile,
-    );
+    )?;
     Ok(Assessment {
         summary,
         tally,
@@ -460,26 +460,29 @@ fn summarize(
     seed: u64,
     confidence: f64,
     profile: String,
-) -> Summary {
+) -> Result<Summary> {
     let thresholds = zone_thresholds(zones, plan.default_threshold);
-    let decided = crate::stats::decide_zones(
-        &zones
-            .zones
-            .iter()
-            .zip(&thresholds)
-            .enumerate()
-            .map(|(i, (z, &threshold))| crate::stats::ZoneTally {
-                threshold,
-                kind: z.kind,
-                entries: tally.entries[i],
-                landings: tally.landings[i],
-            })
-            .collect::<Vec<_>>(),
-        tally.members,
-        tally.unknown(),
-        tally.any_restricted,
-        confidence,
-    );
+    let tallies: Vec<crate::stats::ZoneTally> = zones
+        .zones
+        .iter()
+        .zip(&thresholds)
+        .enumerate()
+        .map(|(i, (z, &threshold))| crate::stats::ZoneTally {
+            threshold,
+            kind: z.kind,
+            entries: tally.entries[i],
+            landings: tally.landings[i],
+        })
+        .collect();
+    let decided = crate::stats::decide(
+        &tallies,
+        crate::stats::MemberCounts {
+            members: tally.members,
+            unknown: tally.unknown(),
+            any_restricted: tally.any_restricted,
+        },
+        &crate::stats::DecisionRule::single_look(confidence),
+    )?;
     let zone_summaries = zones
         .zones
         .iter()
@@ -507,26 +510,28 @@ fn summarize(
         .iter()
         .map(|o| o.end.time_unix_s - o.launch.time_unix_s)
         .collect();
+    // All zones decided needs the largest of the per-zone projections.
+    let members_to_decide = decided.zones.iter().filter_map(|z| z.members_to_decide).max();
     let info = weather.info();
-    Summary {
+    Ok(Summary {
         decision: decided.decision,
         warning: info.synthetic.then(|| SYNTHETIC_WARNING.to_string()),
         members: tally.members,
         unknown: tally.unknown(),
         seed,
         confidence,
-        alpha_per_zone: decided.alpha_per_zone,
+        alpha_per_zone: decided.alpha_per_test,
         status: StatusCounts {
             landed: tally.landed,
             left_coverage: tally.left_coverage,
             max_time: tally.max_time,
         },
         zones: zone_summaries,
-        any_restricted: decided.any_restricted,
-        members_to_decide: decided.members_to_decide,
-        landing: (!landings.is_empty()).then(|| crate::stats::landing_dispersion(&landings)),
-        burst_altitude: (!bursts.is_empty()).then(|| crate::stats::distribution(&bursts)),
-        flight_time: (!times.is_empty()).then(|| crate::stats::distribution(&times)),
+        any_restricted: decided.any_restricted.estimate,
+        members_to_decide,
+        landing: crate::stats::landing_dispersion(&landings)?,
+        burst_altitude: crate::stats::distribution(&bursts)?,
+        flight_time: crate::stats::distribution(&times)?,
         nominal: nominal.map(FlightSummary::of),
         profile,
         inputs: Inputs {
@@ -537,7 +542,7 @@ fn summarize(
         weather: info,
         note: INTERVAL_NOTE.to_string(),
         version: crate::VERSION.to_string(),
-    }
+    })
 }
 
 /// Path of a plan-relative output, for messages.

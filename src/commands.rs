@@ -93,21 +93,37 @@ fn progress_bar(len: u64, show: bool) -> indicatif::ProgressBar {
     bar
 }
 
-/// `habrisk assess`.
-pub fn assess(opts: &AssessOptions, show_progress: bool) -> Result<AssessRun> {
-    let plan = FlightPlan::load(&opts.plan)?;
-    let zone_paths = if opts.zones.is_empty() {
+/// A path made absolute against the current folder (left as it is if that fails).
+fn absolute(p: &Path) -> PathBuf {
+    std::path::absolute(p).unwrap_or_else(|_| p.to_path_buf())
+}
+
+/// The options with every input path absolute and the default zones filled in: what the run
+/// reads, records in its provenance and `verify` re-runs, wherever it is started from.
+fn resolved(opts: &AssessOptions) -> AssessOptions {
+    let zones = if opts.zones.is_empty() {
         default_zone_paths()
     } else {
         opts.zones.clone()
     };
-    let zones = ZoneSet::load(&zone_paths)?;
+    AssessOptions {
+        plan: absolute(&opts.plan),
+        zones: zones.iter().map(|p| absolute(p)).collect(),
+        weather: opts.weather.iter().map(|p| absolute(p)).collect(),
+        template: opts.template.as_deref().map(absolute),
+        basemap: opts.basemap.as_deref().map(absolute),
+        ..opts.clone()
+    }
+}
+
+/// `habrisk assess`.
+pub fn assess(opts: &AssessOptions, show_progress: bool) -> Result<AssessRun> {
+    let opts = &resolved(opts);
+    let plan = FlightPlan::load(&opts.plan)?;
+    let zones = ZoneSet::load(&opts.zones)?;
     let template = match &opts.template {
-        Some(p) => {
-            let text = std::fs::read_to_string(p).map_err(|e| Error::io(p.display(), e))?;
-            TemplateTexts::parse(&text, &p.display().to_string())?
-        }
-        None => TemplateTexts::parse(report::model::DEFAULT_TEMPLATE, "templates/report.toml")?,
+        Some(p) => TemplateTexts::load(p)?,
+        None => TemplateTexts::shipped()?,
     };
     let basemap = match &opts.basemap {
         Some(p) => report::load_basemap(p)?,
@@ -162,27 +178,19 @@ pub fn assess(opts: &AssessOptions, show_progress: bool) -> Result<AssessRun> {
         inputs.push(hash_input("basemap", b)?);
     }
     let mut data = report_data(&plan, &a, &zones, weather.as_ref(), template, basemap);
-    out.write("landings.geojson", report::landings_geojson(&data))?;
-    out.write("paths.kml", report::paths_kml(&data))?;
-    let mut manifest = Manifest {
-        version: crate::VERSION.to_string(),
-        command_line: opts.command_line.clone(),
-        seed: a.summary.seed,
-        inputs: inputs.clone(),
-        outputs: Vec::new(),
-        options: Some(recorded_options(opts)?),
-    };
-    manifest.hash_outputs(out.path(), &ASSESS_OUTPUTS[..5])?;
     data.provenance = Provenance {
         inputs,
-        outputs: manifest.outputs.clone(),
+        outputs: Vec::new(),
         command_line: opts.command_line.clone(),
         version: crate::VERSION.to_string(),
         seed: a.summary.seed,
     };
-    out.write("report.pdf", report::render_pdf(&data)?)?;
-    manifest.hash_outputs(out.path(), &ASSESS_OUTPUTS)?;
-    report::write_manifest(out.path(), &manifest)?;
+    report::write::write_report_files(
+        &out,
+        &mut data,
+        &ASSESS_OUTPUTS[..3],
+        Some(recorded_options(opts)?),
+    )?;
     let out_path = out.commit()?;
     let table = summary_table(&a.summary, &out_path);
     Ok(AssessRun {
@@ -193,20 +201,10 @@ pub fn assess(opts: &AssessOptions, show_progress: bool) -> Result<AssessRun> {
     })
 }
 
-/// The options as `verify` re-runs them: absolute input paths, no output folder, no threads
-/// (results do not depend on the thread count).
+/// The options as `verify` re-runs them: no output folder, no thread count (results do not
+/// depend on it).
 fn recorded_options(opts: &AssessOptions) -> Result<serde_json::Value> {
-    let abs = |p: &PathBuf| std::path::absolute(p).unwrap_or_else(|_| p.clone());
     let recorded = AssessOptions {
-        plan: abs(&opts.plan),
-        zones: if opts.zones.is_empty() {
-            default_zone_paths().iter().map(abs).collect()
-        } else {
-            opts.zones.iter().map(abs).collect()
-        },
-        weather: opts.weather.iter().map(abs).collect(),
-        template: opts.template.as_ref().map(abs),
-        basemap: opts.basemap.as_ref().map(abs),
         out: None,
         force: false,
         threads: None,
@@ -487,8 +485,9 @@ pub fn simulate(opts: &SimulateOptions) -> Result<SimulateRun> {
     let t0 = result.launch.point.time_unix_s;
     out.write("trajectory.csv", output::trajectory_csv(&track, t0))?;
     let path: Vec<PathSample> = track.iter().map(|p| sample(&p.point, t0)).collect();
-    out.write("trajectory.kml", report::kml::trajectory_kml(&path, t0))?;
-    out.write("trajectory.geojson", report::geojson::trajectory_geojson(&path, t0))?;
+    let name = format!("habrisk nominal flight, launch {}", summary.launch.time);
+    out.write("trajectory.kml", report::kml::trajectory_kml(&path, &name))?;
+    out.write("trajectory.geojson", report::geojson::trajectory_geojson(&path, &name))?;
     out.write("summary.json", &summary_json)?;
     let out_path = out.commit()?;
     let table = format!(

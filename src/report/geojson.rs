@@ -3,7 +3,7 @@
 
 use std::fmt::Write;
 
-use crate::report::model::ReportData;
+use crate::report::model::{PathSample, ReportData};
 
 /// GeoJSON FeatureCollection with one Point feature per member end point: properties
 /// `member`, `status`, `time`.
@@ -35,5 +35,25 @@ pub fn landings_geojson(data: &ReportData) -> String {
         });
     }
     s.push_str("]}\n");
+    s
+}
+
+/// GeoJSON Feature with the 3-D LineString of one flight (`simulate`'s `trajectory.geojson`):
+/// coordinates `[lon, lat, alt_m]`, property `name`.
+pub fn trajectory_geojson(path: &[PathSample], name: &str) -> String {
+    let name = serde_json::to_string(name).unwrap_or_else(|_| "\"\"".to_string());
+    let mut s = format!(
+        "{{\"type\":\"Feature\",\"properties\":{{\"name\":{name}}},\"geometry\":{{\"type\":\"LineString\",\"coordinates\":["
+    );
+    let finite = path
+        .iter()
+        .filter(|p| p.lat.is_finite() && p.lon.is_finite() && p.alt_m.is_finite());
+    for (i, p) in finite.enumerate() {
+        if i > 0 {
+            s.push(',');
+        }
+        let _ = write!(s, "[{:.6},{:.6},{:.2}]", p.lon, p.lat, p.alt_m);
+    }
+    s.push_str("]}}\n");
     s
 }

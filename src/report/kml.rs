@@ -39,6 +39,26 @@ fn ring_coords(ring: &geo::LineString<f64>) -> String {
     s.trim_end().to_string()
 }
 
+/// KML 2.2 document of one flight path (`simulate`'s `trajectory.kml`), altitudes absolute.
+pub fn trajectory_kml(path: &[PathSample], name: &str) -> String {
+    let mut k = String::new();
+    k.push_str("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
+    k.push_str("<kml xmlns=\"http://www.opengis.net/kml/2.2\">\n<Document>\n");
+    let _ = writeln!(k, "<name>{}</name>", esc(name));
+    k.push_str("<Placemark><name>trajectory</name><LineString><altitudeMode>absolute</altitudeMode><coordinates>");
+    k.push_str(&coords_of_path(path));
+    k.push_str("</coordinates></LineString></Placemark>\n");
+    if let Some(end) = path.last() {
+        let _ = writeln!(
+            k,
+            "<Placemark><name>end</name><Point><coordinates>{:.6},{:.6},{:.1}</coordinates></Point></Placemark>",
+            end.lon, end.lat, end.alt_m
+        );
+    }
+    k.push_str("</Document>\n</kml>\n");
+    k
+}
+
 /// KML 2.2 document of the assessment.
 pub fn paths_kml(data: &ReportData) -> String {
     let mut k = String::new();

@@ -27,6 +27,10 @@ pub struct Manifest {
     pub inputs: Vec<FileHash>,
     /// Output files, paths relative to the output folder (never the manifest itself).
     pub outputs: Vec<FileHash>,
+    /// The assessment's options with absolute input paths, so that `habrisk verify` can re-run it
+    /// from any folder.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub options: Option<serde_json::Value>,
 }
 
 /// Lower-case hex SHA-256 of a byte string.

@@ -16,10 +16,12 @@ pub const LANDINGS_GEOJSON: &str = "landings.geojson";
 /// `earlier` names the files the caller has already written into `out.path()` (e.g.
 /// `summary.json`, `zones.csv`, `members.csv`), in the order the manifest should list them.
 /// Replaces `data.provenance.outputs` with the hashes of the files written before the PDF.
+/// `options` is recorded in the manifest for `habrisk verify`.
 pub fn write_report_files(
     out: &OutputDir,
     data: &mut ReportData,
     earlier: &[&str],
+    options: Option<serde_json::Value>,
 ) -> crate::Result<Manifest> {
     out.write(LANDINGS_GEOJSON, landings_geojson(data))?;
     out.write(PATHS_KML, paths_kml(data))?;
@@ -45,6 +47,7 @@ pub fn write_report_files(
         seed: data.provenance.seed,
         inputs: data.provenance.inputs.clone(),
         outputs,
+        options,
     };
     write_manifest(out.path(), &manifest)?;
     Ok(manifest)
