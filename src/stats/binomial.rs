@@ -92,8 +92,16 @@ pub fn wilson(k: u64, n: u64, confidence: f64) -> Result<(f64, f64)> {
     let denominator = 1.0 + z2 / nf;
     let centre = (p_hat + z2 / (2.0 * nf)) / denominator;
     let half = z / denominator * (p_hat * (1.0 - p_hat) / nf + z2 / (4.0 * nf * nf)).sqrt();
-    let lo = if k == 0 { 0.0 } else { (centre - half).max(0.0) };
-    let hi = if k == n { 1.0 } else { (centre + half).min(1.0) };
+    let lo = if k == 0 {
+        0.0
+    } else {
+        (centre - half).max(0.0)
+    };
+    let hi = if k == n {
+        1.0
+    } else {
+        (centre + half).min(1.0)
+    };
     Ok((lo, hi))
 }
 
@@ -115,8 +123,37 @@ pub fn clopper_pearson_upper(k: u64, n: u64, alpha: f64) -> Result<f64> {
     if k == n {
         return Ok(1.0);
     }
+    upper_continuous(k as f64, n as f64, alpha)
+}
+
+/// The Clopper–Pearson upper bound with the beta-function tail evaluated at a real k < n:
+/// the p with I_{1−p}(n − k, k + 1) = α. For integer k it is [`clopper_pearson_upper`]; between
+/// integers it interpolates smoothly, which `members_to_decide` uses to project p̂·N′ events.
+pub(crate) fn upper_continuous(k: f64, n: f64, alpha: f64) -> Result<f64> {
+    if !(k >= 0.0 && k < n) {
+        return Err(Error::Internal(format!(
+            "Clopper–Pearson upper bound at k = {k}, n = {n}: need 0 ≤ k < n"
+        )));
+    }
     // P(X ≤ k | p) falls from 1 at p = 0 to 0 at p = 1.
-    bisect_decreasing(|p| binomial_cdf(k, n, p), alpha)
+    bisect_decreasing(
+        |p| Ok(incomplete_beta_pair(n - k, k + 1.0, 1.0 - p, p)?.0),
+        alpha,
+    )
+}
+
+/// The lower bound's counterpart of [`upper_continuous`]: the p with I_p(k, n − k + 1) = α, for a
+/// real 0 < k ≤ n.
+pub(crate) fn lower_continuous(k: f64, n: f64, alpha: f64) -> Result<f64> {
+    if !(k > 0.0 && k <= n) {
+        return Err(Error::Internal(format!(
+            "Clopper–Pearson lower bound at k = {k}, n = {n}: need 0 < k ≤ n"
+        )));
+    }
+    bisect_increasing(
+        |p| Ok(incomplete_beta_pair(k, n - k + 1.0, p, 1.0 - p)?.0),
+        alpha,
+    )
 }
 
 /// Exact one-sided Clopper–Pearson lower bound at level `alpha`: the p with
@@ -129,8 +166,8 @@ pub fn clopper_pearson_lower(k: u64, n: u64, alpha: f64) -> Result<f64> {
     if k == 0 {
         return Ok(0.0);
     }
-    // P(X ≥ k | p) rises from 0 at p = 0 to 1 at p = 1: bisect 1 − it, i.e. "tail < α" below.
-    bisect_increasing(|p| binomial_sf(k, n, p), alpha)
+    // P(X ≥ k | p) rises from 0 at p = 0 to 1 at p = 1.
+    lower_continuous(k as f64, n as f64, alpha)
 }
 
 /// Root of a decreasing g on [0, 1] with g(0) > target > g(1); returns the upper end of the final
@@ -185,7 +222,10 @@ mod tests {
             for alpha in [0.05, 0.01, 0.05 / 7.0] {
                 let got = clopper_pearson_upper(0, n, alpha).unwrap();
                 let exact = -(alpha.ln() / n as f64).exp_m1();
-                assert!((got - exact).abs() <= 1e-12 * exact, "n {n} α {alpha}: {got} {exact}");
+                assert!(
+                    (got - exact).abs() <= 1e-12 * exact,
+                    "n {n} α {alpha}: {got} {exact}"
+                );
             }
         }
         // n hits: the lower bound is α^(1/n).
@@ -195,7 +235,13 @@ mod tests {
 
     #[test]
     fn the_bound_solves_its_defining_equation() {
-        for (k, n) in [(1_u64, 10_u64), (5, 10), (3, 1000), (250, 1000), (999, 1000)] {
+        for (k, n) in [
+            (1_u64, 10_u64),
+            (5, 10),
+            (3, 1000),
+            (250, 1000),
+            (999, 1000),
+        ] {
             let alpha = 0.0125;
             let up = clopper_pearson_upper(k, n, alpha).unwrap();
             assert!((binomial_cdf(k, n, up).unwrap() - alpha).abs() < 1e-10 * alpha);

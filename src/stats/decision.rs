@@ -14,7 +14,9 @@
 //! the GO test (as if each had it) and *against* it in the NO-GO test (as if none had it), so
 //! neither decision rests on a guess about what they did.
 
-use super::binomial::{clopper_pearson_lower, clopper_pearson_upper, wilson};
+use super::binomial::{
+    clopper_pearson_lower, clopper_pearson_upper, lower_continuous, upper_continuous, wilson,
+};
 use crate::outcome::{Decision, EventEstimate, ZoneKind};
 use crate::{Error, Result};
 use serde::Serialize;
@@ -146,7 +148,9 @@ pub struct DecisionOutcome {
 impl DecisionOutcome {
     /// Whether every thresholded event is decided (GO or NO-GO): the sequential stopping rule.
     pub fn all_decided(&self) -> bool {
-        self.zones.iter().all(|z| z.decision != Decision::Inconclusive)
+        self.zones
+            .iter()
+            .all(|z| z.decision != Decision::Inconclusive)
             && self
                 .any_restricted
                 .test
@@ -218,9 +222,11 @@ fn check_threshold(threshold: f64) -> Result<()> {
 
 /// Roughly how many members in total would decide a test, if the observed proportions held:
 /// the GO side uses p̂_GO = (k + U)/N, the NO-GO side p̂ = k/N. When p̂_GO < threshold the answer
-/// is the smallest N′ ≥ N (to within 0.5 %) at which the upper bound on round(p̂_GO·N′) of N′ is
-/// ≤ threshold; when p̂ > threshold, the smallest N′ at which the lower bound on round(p̂·N′) is
-/// above it. Returns `Some(members)` when the test is already decided at N.
+/// is the smallest N′ ≥ N (to within 0.5 %) at which the upper bound on p̂_GO·N′ events of N′ is
+/// ≤ threshold; when p̂ > threshold, the smallest N′ at which the lower bound on p̂·N′ events is
+/// above it. The event count p̂·N′ is kept real (the bounds are beta-function quantiles, defined
+/// between integers), so the projection does not jump with the rounding of p̂·N′. Returns
+/// `Some(members)` when the test is decided at N (then N itself, by the integer rule).
 ///
 /// `None` when no ensemble size decides it: p̂ ≤ threshold ≤ p̂_GO (in particular p̂ equal to the
 /// threshold, where the bounds close in on the threshold from both sides but never pass it, or
@@ -244,13 +250,15 @@ pub fn members_to_decide(
     let n = members as f64;
     let p_go = (k.saturating_add(unknown).min(members)) as f64 / n;
     let p_hat = k as f64 / n;
-    let scaled = |p: f64, at: u64| -> u64 { ((p * at as f64).round() as u64).min(at) };
-    // decided(N′) under the held proportions.
+    // decided(N′) under the held proportions, with p̂·N′ events as a real number (the beta-function
+    // form of the bounds) so that the answer moves smoothly and monotonically with N′.
     let decided = |at: u64| -> Result<bool> {
+        let at = at as f64;
         if p_go < threshold {
-            Ok(clopper_pearson_upper(scaled(p_go, at), at, alpha_per_test)? <= threshold)
+            Ok(upper_continuous(p_go * at, at, alpha_per_test)? <= threshold)
         } else if p_hat > threshold {
-            Ok(clopper_pearson_lower(scaled(p_hat, at), at, alpha_per_test)? > threshold)
+            let k_at = p_hat * at;
+            Ok(k_at >= at || lower_continuous(k_at, at, alpha_per_test)? > threshold)
         } else {
             Ok(false)
         }
@@ -258,7 +266,16 @@ pub fn members_to_decide(
     if !(p_go < threshold || p_hat > threshold) {
         return Ok(None);
     }
-    if decided(members)? {
+    let decided_now = if p_go < threshold {
+        clopper_pearson_upper(
+            k.saturating_add(unknown).min(members),
+            members,
+            alpha_per_test,
+        )? <= threshold
+    } else {
+        clopper_pearson_lower(k, members, alpha_per_test)? > threshold
+    };
+    if decided_now {
         return Ok(Some(members));
     }
     // Doubling to bracket, then bisection to 0.5 % (the answer is rough by nature: p̂ will move).
@@ -302,7 +319,9 @@ pub fn decide(
         any_restricted,
     } = counts;
     if members == 0 {
-        return Err(Error::Internal("decide: the ensemble has no members".into()));
+        return Err(Error::Internal(
+            "decide: the ensemble has no members".into(),
+        ));
     }
     if unknown > members || any_restricted > members {
         return Err(Error::Internal(format!(

@@ -9,6 +9,10 @@
 //! - [AS241] M. J. Wichura, "Algorithm AS 241: The Percentage Points of the Normal Distribution",
 //!   *Applied Statistics* 37(3), 477–484, 1988 (`PPND16`, about 16 correct digits).
 
+// The coefficients are written exactly as published (NR3, AS 241), digits beyond f64 included, so
+// that they can be checked against the sources line by line.
+#![allow(clippy::excessive_precision)]
+
 use crate::{Error, Result};
 
 /// Lanczos coefficients of [NR3] §6.1 `gammln` (g = 607/128, n = 14).
@@ -34,7 +38,9 @@ const LANCZOS_COF: [f64; 14] = [
 /// non-finite x: the binomial code only asks for positive arguments.
 pub fn ln_gamma(x: f64) -> Result<f64> {
     if !(x > 0.0 && x.is_finite()) {
-        return Err(Error::Internal(format!("ln_gamma({x}): argument must be positive")));
+        return Err(Error::Internal(format!(
+            "ln_gamma({x}): argument must be positive"
+        )));
     }
     // [NR3] eq. 6.1.5: Γ(x) = (x + G)^(x + ½) e^−(x + G) √(2π) S(x)/x.
     let tmp = x + LANCZOS_G_HALF;
@@ -73,7 +79,11 @@ fn ln_power_terms(a: f64, b: f64, x: f64, y: f64) -> Result<f64> {
     let c = a + b;
     let (ah, bh, ch) = (a + LANCZOS_G_HALF, b + LANCZOS_G_HALF, c + LANCZOS_G_HALF);
     // d = x·c − a (= b − y·c).
-    let d = if x <= y { x.mul_add(c, -a) } else { (-y).mul_add(c, b) };
+    let d = if x <= y {
+        x.mul_add(c, -a)
+    } else {
+        (-y).mul_add(c, b)
+    };
     let ln_x = if x < 0.5 { x.ln() } else { (-y).ln_1p() };
     let ln_y = if y < 0.5 { y.ln() } else { (-x).ln_1p() };
     // a·ln(x·ch/ah): ln(1 + u) when u is small, the direct sum of logs otherwise.
@@ -312,7 +322,10 @@ mod tests {
             let y = 1.0 - x;
             // I_x(a, 1) = x^a.
             let (v, _) = incomplete_beta_pair(3.5, 1.0, x, y).unwrap();
-            assert!((v - x.powf(3.5)).abs() <= 1e-14 * x.powf(3.5).max(1e-300), "x = {x}");
+            assert!(
+                (v - x.powf(3.5)).abs() <= 1e-14 * x.powf(3.5).max(1e-300),
+                "x = {x}"
+            );
             // I_x(1, b) = 1 − (1 − x)^b: the complement is (1−x)^b.
             let (_, c) = incomplete_beta_pair(1.0, 7.0, x, y).unwrap();
             assert!((c - y.powi(7)).abs() <= 1e-13 * y.powi(7), "x = {x}");
@@ -320,7 +333,10 @@ mod tests {
         // I_½(a, a) = ½.
         for a in [0.5, 1.0, 10.0, 1000.0, 1e6] {
             let (v, c) = incomplete_beta_pair(a, a, 0.5, 0.5).unwrap();
-            assert!((v - 0.5).abs() < 1e-9 && (c - 0.5).abs() < 1e-9, "a = {a}: {v}");
+            assert!(
+                (v - 0.5).abs() < 1e-9 && (c - 0.5).abs() < 1e-9,
+                "a = {a}: {v}"
+            );
         }
     }
 
@@ -367,11 +383,17 @@ mod tests {
         ];
         for (p, z) in cases {
             let got = normal_quantile(p).unwrap();
-            assert!((got - z).abs() <= 1e-14 * z.abs().max(1.0), "p {p}: {got} vs {z}");
+            assert!(
+                (got - z).abs() <= 1e-14 * z.abs().max(1.0),
+                "p {p}: {got} vs {z}"
+            );
             if p >= 1e-3 {
                 // 1 − p is exact enough only away from the far tail.
                 let mirror = normal_quantile(1.0 - p).unwrap();
-                assert!((mirror + z).abs() <= 1e-12 * z.abs().max(1.0), "mirror p {p}");
+                assert!(
+                    (mirror + z).abs() <= 1e-12 * z.abs().max(1.0),
+                    "mirror p {p}"
+                );
             }
         }
         assert!(normal_quantile(0.0).is_err());
