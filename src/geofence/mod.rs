@@ -1,1 +1,117 @@
-//! placeholder, filled in by its owner
+//! The geofence: the zone schema of DESIGN.md (GeoJSON, loaded and validated here), vertical
+//! limits (SFC/AGL/MSL/STD-FL/UNL with inclusive or exclusive bounds), the R-tree index and the
+//! exact 4-D crossing test each ensemble member streams its path segments through, and the
+//! importers that turn OpenAir and FAA files into the schema. The schema and the crossing
+//! semantics are documented for users in `docs/zones.md`.
+//!
+//! Layout: [`schema`] (loading, validation, writing features), [`geometry`] (circles, great-circle
+//! densification, antimeridian unwrapping), [`vertical`] (limits and the part of a segment inside
+//! a band), [`index`] (R-tree and tracker), [`openair`] and [`faa`] (importers), [`check`]
+//! (`habrisk zones check`).
+
+pub mod check;
+pub mod faa;
+pub mod geometry;
+pub mod index;
+pub mod openair;
+pub mod schema;
+pub mod vertical;
+
+use std::path::{Path, PathBuf};
+
+pub use crate::outcome::{ZoneEntry, ZoneKind};
+pub use check::check_report;
+pub use index::{ZoneEvents, ZoneIndex, ZoneTracker};
+pub use vertical::{LimitRef, LimitUnit, VerticalLimit};
+
+/// One time interval during which a zone is active, Unix seconds, closed at both ends. An open
+/// end (omitted in the file) is −∞ or +∞.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ActiveInterval {
+    pub start_unix_s: f64,
+    pub end_unix_s: f64,
+}
+
+/// One zone, validated: its footprint is a valid (multi)polygon in longitude/latitude degrees
+/// (circles already turned into polygons, long edges densified along great circles, longitudes
+/// unwrapped so that no edge jumps across the antimeridian: a zone across it has longitudes
+/// beyond 180).
+#[derive(Clone, Debug)]
+pub struct Zone {
+    pub id: String,
+    pub name: String,
+    pub kind: ZoneKind,
+    pub lower: VerticalLimit,
+    pub upper: VerticalLimit,
+    /// Maximum acceptable probability of the zone's event; `None`: the plan's default.
+    pub threshold: Option<f64>,
+    /// Empty: always active.
+    pub active: Vec<ActiveInterval>,
+    pub source: Option<String>,
+    pub footprint: geo::MultiPolygon<f64>,
+    /// Every property outside the schema, kept as given.
+    pub properties: serde_json::Map<String, serde_json::Value>,
+    /// The file the zone came from.
+    pub file: String,
+}
+
+impl Zone {
+    /// Whether the zone is active at `t_unix_s` (always, when it has no intervals).
+    pub fn is_active_at(&self, t_unix_s: f64) -> bool {
+        self.active.is_empty()
+            || self
+                .active
+                .iter()
+                .any(|iv| iv.start_unix_s <= t_unix_s && t_unix_s <= iv.end_unix_s)
+    }
+}
+
+/// The zones of one run, in load order (files sorted by name inside a folder).
+#[derive(Clone, Debug, Default)]
+pub struct ZoneSet {
+    pub zones: Vec<Zone>,
+    pub files: Vec<PathBuf>,
+}
+
+impl ZoneSet {
+    /// Loads zone files: each path is a file or a folder (every `*.geojson` / `*.json` in it,
+    /// sorted by name). Every zone is validated; duplicate ids across all files are an error.
+    pub fn load(paths: &[PathBuf]) -> crate::Result<ZoneSet> {
+        schema::load_paths(paths)
+    }
+
+    /// Parses one GeoJSON text (for tests and importers); `file` names it in messages.
+    pub fn from_geojson_str(text: &str, file: &str) -> crate::Result<ZoneSet> {
+        let zones = schema::parse_collection(text, file)?;
+        schema::check_unique_ids(&zones)?;
+        Ok(ZoneSet {
+            zones,
+            files: vec![PathBuf::from(file)],
+        })
+    }
+}
+
+/// The formats `habrisk zones import --from` reads.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ImportFormat {
+    /// OpenAir text (AC, AN, AL, AH, AY, AA, DP, V, DA, DB, DC).
+    OpenAir,
+    /// FAA: ADDS special-use-airspace GeoJSON (UPPER_VAL/UPPER_UOM/UPPER_CODE, LOWER_*) or an
+    /// XNOTAM XML file (chosen by the file's first non-blank character).
+    Faa,
+}
+
+/// Imports `path` into the zone schema and returns the GeoJSON FeatureCollection text (for
+/// stdout). The output loads with [`ZoneSet::load`]; imported zones are `restricted_airspace`
+/// with no threshold.
+pub fn import(from: ImportFormat, path: &Path) -> crate::Result<String> {
+    let text = std::fs::read_to_string(path).map_err(|e| crate::Error::io(path.display(), e))?;
+    let file = path.display().to_string();
+    let features = match from {
+        ImportFormat::OpenAir => openair::parse(&text, &file)?,
+        ImportFormat::Faa => faa::parse(&text, &file)?,
+    };
+    let collection = schema::feature_collection(features);
+    serde_json::to_string_pretty(&collection)
+        .map_err(|e| crate::Error::Internal(format!("writing GeoJSON: {e}")))
+}
