@@ -1,0 +1,196 @@
+//! The physical ascent stage (paper III.B and IV): the eq 19 ascent rate from the gas
+//! temperature's volume, and — with the thermal model on — the gas and film temperature rates of
+//! eqs 4 and 6, as a [`VerticalModel`] for the flight integrator. Burst when 2r reaches the
+//! member's burst diameter.
+//!
+//! With the thermal model off the gas is at the air temperature whatever the state says (the
+//! integrator starts the temperatures at ambient and their rates stay zero).
+
+use crate::atmosphere::air_viscosity_pa_s;
+use crate::flight::{Conditions, FlightState, VerticalModel, VerticalRates};
+
+use super::balloon::{Canopy, canopy};
+use super::drag::{DragModel, terminal_speed};
+use super::gas::GasProperties;
+use super::sun::sun_position;
+use super::thermal::{
+    CanopyState, FilmProperties, HeatFlows, film_temperature_rate_k_per_s,
+    gas_temperature_rate_k_per_s, heat_flows, radiation_environment,
+};
+
+/// The ascent of one member.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PhysicalAscent {
+    gas: &'static GasProperties,
+    gas_mass_kg: f64,
+    balloon_mass_kg: f64,
+    payload_mass_kg: f64,
+    drag: DragModel,
+    drag_scale: f64,
+    burst_diameter_m: f64,
+    /// The film, when the thermal model is on.
+    film: Option<FilmProperties>,
+}
+
+/// Everything [`PhysicalAscent`] computes at one point, for diagnostics and the trajectory file.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct AscentDetail {
+    pub canopy: Canopy,
+    /// Gas temperature used for the volume, K.
+    pub gas_temperature_k: f64,
+    /// Net upward force ρVg − m_sys g, N.
+    pub net_force_n: f64,
+    pub reynolds: f64,
+    /// Effective C_d (scale included).
+    pub cd: f64,
+    pub rates: VerticalRates,
+    /// Heat flows on the film (thermal model on).
+    pub heat: Option<HeatFlows>,
+}
+
+impl PhysicalAscent {
+    /// An ascent from its parts (usually built by [`super::balloon::PhysicalBalloon::ascent`]).
+    #[allow(clippy::too_many_arguments)]
+    pub fn new(
+        gas: &'static GasProperties,
+        gas_mass_kg: f64,
+        balloon_mass_kg: f64,
+        payload_mass_kg: f64,
+        drag: DragModel,
+        drag_scale: f64,
+        burst_diameter_m: f64,
+        film: Option<FilmProperties>,
+    ) -> PhysicalAscent {
+        PhysicalAscent {
+            gas,
+            gas_mass_kg,
+            balloon_mass_kg,
+            payload_mass_kg,
+            drag,
+            drag_scale,
+            burst_diameter_m,
+            film,
+        }
+    }
+
+    /// Whether gas and film temperatures are integrated.
+    pub fn thermal_enabled(&self) -> bool {
+        self.film.is_some()
+    }
+
+    /// This member's gas mass, kg.
+    pub fn gas_mass_kg(&self) -> f64 {
+        self.gas_mass_kg
+    }
+
+    /// Balloon + payload + gas, kg.
+    pub fn system_mass_kg(&self) -> f64 {
+        self.balloon_mass_kg + self.payload_mass_kg + self.gas_mass_kg
+    }
+
+    /// This member's burst diameter, m.
+    pub fn burst_diameter_m(&self) -> f64 {
+        self.burst_diameter_m
+    }
+
+    /// The gas temperature that sets the volume: the state's with the thermal model on, the
+    /// air's with it off, K.
+    pub fn gas_temperature_k(&self, state: &FlightState, at: &Conditions) -> f64 {
+        if self.film.is_some() {
+            state.gas_temperature_k
+        } else {
+            at.air.temperature_k
+        }
+    }
+
+    /// The canopy at a state.
+    pub fn canopy(&self, state: &FlightState, at: &Conditions) -> Canopy {
+        canopy(
+            self.gas,
+            self.gas_mass_kg,
+            self.gas_temperature_k(state, at),
+            at.air.pressure_pa,
+        )
+    }
+
+    /// Rates and everything behind them. Non-physical air or gas state (p, T, ρ ≤ 0 or NaN)
+    /// gives zero rates rather than NaN.
+    pub fn detail(&self, state: &FlightState, at: &Conditions) -> AscentDetail {
+        let air = &at.air;
+        let t_g = self.gas_temperature_k(state, at);
+        let c = self.canopy(state, at);
+        let mut out = AscentDetail {
+            canopy: c,
+            gas_temperature_k: t_g,
+            net_force_n: 0.0,
+            reynolds: 0.0,
+            cd: 0.0,
+            rates: VerticalRates::default(),
+            heat: None,
+        };
+        let physical = air.pressure_pa > 0.0
+            && air.temperature_k > 0.0
+            && air.density_kg_m3 > 0.0
+            && t_g > 0.0
+            && c.radius_m.is_finite();
+        if !physical {
+            return out;
+        }
+        // eq 19 with C_d(Re(w)).
+        let net_force_n =
+            crate::atmosphere::G0 * (air.density_kg_m3 * c.volume_m3 - self.system_mass_kg());
+        let w = terminal_speed(
+            self.drag,
+            self.drag_scale,
+            net_force_n,
+            air.density_kg_m3,
+            c.radius_m,
+            c.area_m2,
+            air_viscosity_pa_s(air.temperature_k),
+        );
+        out.net_force_n = net_force_n;
+        out.reynolds = w.reynolds;
+        out.cd = w.cd;
+        out.rates.vertical_speed_mps = w.speed_mps;
+        if let Some(film) = &self.film {
+            let sun = sun_position(at.time_unix_s, state.lat_deg, state.lon_deg);
+            let rad = radiation_environment(&sun, state.alt_m, air, &at.surface);
+            let canopy_state = CanopyState {
+                radius_m: c.radius_m,
+                airspeed_mps: w.speed_mps,
+                film_temperature_k: state.film_temperature_k,
+                gas_temperature_k: t_g,
+            };
+            let q = heat_flows(film, self.gas, air, &rad, &canopy_state);
+            // eq 4: the film's mass is the balloon's.
+            out.rates.film_temperature_rate_k_per_s =
+                film_temperature_rate_k_per_s(&q, film, self.balloon_mass_kg);
+            // eq 6 with dV/dt solved (see thermal::gas_temperature_rate_k_per_s).
+            out.rates.gas_temperature_rate_k_per_s = gas_temperature_rate_k_per_s(
+                q.convection_to_gas_w,
+                self.gas,
+                self.gas_mass_kg,
+                t_g,
+                air,
+                w.speed_mps,
+            );
+            out.heat = Some(q);
+        }
+        out
+    }
+}
+
+impl VerticalModel for PhysicalAscent {
+    fn rates(&self, state: &FlightState, at: &Conditions) -> VerticalRates {
+        self.detail(state, at).rates
+    }
+
+    /// 2r − burst diameter (m): burst when ≥ 0.
+    fn terminator(&self, state: &FlightState, at: &Conditions) -> Option<f64> {
+        Some(2.0 * self.canopy(state, at).radius_m - self.burst_diameter_m)
+    }
+
+    fn radius_m(&self, state: &FlightState, at: &Conditions) -> f64 {
+        self.canopy(state, at).radius_m
+    }
+}

@@ -1,0 +1,376 @@
+//! Drag of a latex balloon (paper II.D): the Reynolds number (eq 14), the drag coefficient as a
+//! function of it — Conner & Arena's latex-balloon fit (default), Morrison's smooth-sphere
+//! correlation, or a constant — and the quasi-static terminal speed of eq 19 solved consistently
+//! with C_d(Re(w)).
+//!
+//! Sources:
+//! - J. P. Conner and A. S. Arena, "Near Space Balloon Performance Predictions", AIAA 2010-37
+//!   (48th AIAA Aerospace Sciences Meeting, 2010): the piecewise fit of C_d(Re) from latex
+//!   balloon flights, as DESIGN.md (Physics) states it.
+//! - F. A. Morrison, *An Introduction to Fluid Mechanics*, Cambridge University Press, 2013,
+//!   eq 8.83 ("Data correlation for drag coefficient for sphere", valid for Re < 10⁶).
+
+use crate::plan::DragChoice;
+
+/// Lower bound of the Conner & Arena polynomial, Re.
+pub const CONNER_RE_LOW: f64 = 1.0e5;
+/// Upper bound of the Conner & Arena polynomial, Re.
+pub const CONNER_RE_HIGH: f64 = 1.2e6;
+/// Conner & Arena subcritical C_d (Re < 1e5).
+pub const CONNER_CD_SUBCRITICAL: f64 = 0.498_260_9;
+/// Conner & Arena supercritical C_d (Re ≥ 1.2e6).
+pub const CONNER_CD_SUPERCRITICAL: f64 = 0.141_602_4;
+
+/// Reynolds number of the balloon, eq 14: Re = 2 ρ∞ v∞ r / μ∞ (density kg/m³, speed relative to
+/// the air m/s, radius m, dynamic viscosity Pa·s). Uses |v|.
+pub fn reynolds_number(
+    density_kg_m3: f64,
+    radius_m: f64,
+    speed_mps: f64,
+    viscosity_pa_s: f64,
+) -> f64 {
+    2.0 * density_kg_m3 * speed_mps.abs() * radius_m / viscosity_pa_s
+}
+
+/// Conner & Arena (2010) latex-balloon C_d(Re):
+/// 0.4982609 for Re < 1e5;
+/// 0.7119 − 2.568e-6 Re + 4.707e-12 Re² − 4.04e-18 Re³ + 1.309e-24 Re⁴ for 1e5 ≤ Re < 1.2e6;
+/// 0.1416024 for Re ≥ 1.2e6.
+/// The constants equal the polynomial at the bounds (to 1e-15), so the fit is continuous in value
+/// (its slope jumps at both bounds).
+pub fn conner_cd(re: f64) -> f64 {
+    if re < CONNER_RE_LOW {
+        CONNER_CD_SUBCRITICAL
+    } else if re < CONNER_RE_HIGH {
+        // Horner form of the quartic, same coefficients.
+        0.7119 + re * (-2.568e-6 + re * (4.707e-12 + re * (-4.04e-18 + re * 1.309e-24)))
+    } else {
+        CONNER_CD_SUPERCRITICAL
+    }
+}
+
+/// Morrison (2013) eq 8.83, smooth sphere:
+/// C_d = 24/Re + 2.6 (Re/5) / (1 + (Re/5)^1.52) + 0.411 (Re/263000)^−7.94 / (1 + (Re/263000)^−8)
+///       + 0.25 (Re/10⁶) / (1 + Re/10⁶).
+/// Published for Re < 10⁶; habrisk uses it unchanged above (it stays between 0.13 and 0.25).
+/// Re is floored at 1e-6 (Stokes regime) so that Re = 0 cannot divide by zero.
+pub fn morrison_cd(re: f64) -> f64 {
+    let re = re.max(1e-6);
+    let a = re / 5.0;
+    let b = re / 263_000.0;
+    let c = re / 1.0e6;
+    24.0 / re
+        + 2.6 * a / (1.0 + a.powf(1.52))
+        + 0.411 * b.powf(-7.94) / (1.0 + b.powf(-8.0))
+        + 0.25 * c / (1.0 + c)
+}
+
+/// Re at which Morrison's Re²·C_d has its local maximum just before the drag crisis
+/// (Re²C_d ≈ 1.9242e10 there; it falls to a local minimum ≈ 1.3631e10 at Re ≈ 3.53e5 and rises
+/// again). Found by a 1-unit scan of eq 8.83; `tests::morrison_crisis_is_a_local_maximum` checks it.
+pub const MORRISON_CRISIS_RE: f64 = 240_113.0;
+
+/// How C_d is computed.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum DragModel {
+    /// Conner & Arena (2010), latex balloons.
+    Conner,
+    /// Morrison (2013), smooth sphere.
+    Morrison,
+    /// A constant C_d.
+    Constant(f64),
+}
+
+impl From<DragChoice> for DragModel {
+    fn from(choice: DragChoice) -> Self {
+        match choice {
+            DragChoice::Conner => DragModel::Conner,
+            DragChoice::Morrison => DragModel::Morrison,
+            DragChoice::Constant(cd) => DragModel::Constant(cd),
+        }
+    }
+}
+
+impl DragModel {
+    /// C_d at a Reynolds number.
+    pub fn cd(&self, re: f64) -> f64 {
+        match *self {
+            DragModel::Conner => conner_cd(re),
+            DragModel::Morrison => morrison_cd(re),
+            DragModel::Constant(cd) => cd,
+        }
+    }
+
+    /// A short human description for reports.
+    pub fn describe(&self) -> String {
+        match *self {
+            DragModel::Conner => "Conner & Arena 2010 latex fit Cd(Re)".to_string(),
+            DragModel::Morrison => "Morrison 2013 sphere correlation Cd(Re)".to_string(),
+            DragModel::Constant(cd) => format!("constant Cd = {cd}"),
+        }
+    }
+}
+
+/// The solution of the quasi-static force balance.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TerminalSpeed {
+    /// Ascent speed, m/s (≥ 0).
+    pub speed_mps: f64,
+    /// Reynolds number at that speed (eq 14).
+    pub reynolds: f64,
+    /// Effective C_d (model value × scale factor).
+    pub cd: f64,
+}
+
+/// Quasi-static speed at which drag balances a net upward force (eq 19):
+/// F = ½ ρ s C_d(Re) A w², with Re = 2ρ r w/μ (eq 14) and s the C_d scale factor.
+///
+/// Substituting w = Re μ / (2ρ r) gives one equation in Re: s C_d(Re) Re² = 8 ρ F r² / (A μ²),
+/// solved here by a bracketed Illinois (modified regula falsi) iteration in ln Re that always
+/// terminates (at most 100 steps, bracket kept). Where Re²C_d(Re) is not monotonic (Morrison's
+/// correlation between Re ≈ 2.4e5 and 3.5e5) the smallest root is taken: the branch a balloon
+/// accelerating from rest reaches first. Conner & Arena's Re²C_d is monotonic (tested).
+///
+/// Returns speed 0 (not NaN) when the net force is ≤ 0 or an input is not physical.
+pub fn terminal_speed(
+    model: DragModel,
+    cd_scale: f64,
+    net_force_n: f64,
+    density_kg_m3: f64,
+    radius_m: f64,
+    area_m2: f64,
+    viscosity_pa_s: f64,
+) -> TerminalSpeed {
+    let zero = TerminalSpeed {
+        speed_mps: 0.0,
+        reynolds: 0.0,
+        cd: cd_scale * model.cd(0.0),
+    };
+    let inputs_ok = net_force_n > 0.0
+        && density_kg_m3 > 0.0
+        && radius_m > 0.0
+        && area_m2 > 0.0
+        && viscosity_pa_s > 0.0
+        && cd_scale > 0.0
+        && net_force_n.is_finite();
+    if !inputs_ok {
+        return zero;
+    }
+    let target = 8.0 * density_kg_m3 * net_force_n * radius_m * radius_m
+        / (area_m2 * viscosity_pa_s * viscosity_pa_s);
+    let re = solve_reynolds(model, cd_scale, target);
+    let cd = cd_scale * model.cd(re);
+    TerminalSpeed {
+        speed_mps: re * viscosity_pa_s / (2.0 * density_kg_m3 * radius_m),
+        reynolds: re,
+        cd,
+    }
+}
+
+/// Solve s·C_d(Re)·Re² = target for Re (smallest root; see [`terminal_speed`]).
+fn solve_reynolds(model: DragModel, scale: f64, target: f64) -> f64 {
+    if let DragModel::Constant(cd) = model {
+        return (target / (scale * cd)).sqrt();
+    }
+    let ln_target = target.ln();
+    // g(x) = ln(s C_d(e^x)) + 2x − ln target, increasing where Re²C_d is.
+    let g = |x: f64| (scale * model.cd(x.exp())).ln() + 2.0 * x - ln_target;
+    // Starting bracket from C_d bounds 0.05..1, widened if needed (Morrison's Stokes branch has
+    // C_d > 1 below Re ≈ 100).
+    let mut a = 0.5 * (ln_target - (scale * 1.0).ln());
+    let mut b = 0.5 * (ln_target - (scale * 0.05).ln());
+    // Morrison: keep the bracket on one monotonic side of the crisis maximum so that the root
+    // found is the smallest one.
+    let (mut floor_a, mut cap_b) = (f64::NEG_INFINITY, f64::INFINITY);
+    if model == DragModel::Morrison {
+        let x_star = MORRISON_CRISIS_RE.ln();
+        if g(x_star) >= 0.0 {
+            cap_b = x_star;
+        } else {
+            floor_a = x_star;
+        }
+    }
+    b = b.min(cap_b);
+    a = a.max(floor_a);
+    if a >= b {
+        if cap_b.is_finite() {
+            a = b - 1.0;
+        } else {
+            b = a + 1.0;
+        }
+    }
+    let mut ga = g(a);
+    let mut widen = 0;
+    while ga > 0.0 && widen < 60 {
+        a = (a - 1.0).max(floor_a);
+        ga = g(a);
+        widen += 1;
+    }
+    let mut gb = g(b);
+    widen = 0;
+    while gb < 0.0 && widen < 60 {
+        b = (b + 1.0).min(cap_b);
+        gb = g(b);
+        widen += 1;
+    }
+    if !(ga <= 0.0 && gb >= 0.0) {
+        // Cannot happen for the three models (C_d is bounded and positive); fall back to the
+        // constant-C_d answer at the starting guess rather than return NaN.
+        return (target / (scale * model.cd(a.exp()))).sqrt();
+    }
+    // Illinois iteration.
+    let mut side = 0i8;
+    let mut x = b;
+    for _ in 0..100 {
+        let denom = gb - ga;
+        x = if denom.abs() > 0.0 {
+            (a * gb - b * ga) / denom
+        } else {
+            0.5 * (a + b)
+        };
+        if !(x > a && x < b) {
+            x = 0.5 * (a + b);
+        }
+        let gx = g(x);
+        if gx.abs() < 1e-13 || (b - a) < 1e-12 {
+            break;
+        }
+        if gx > 0.0 {
+            b = x;
+            gb = gx;
+            if side == 1 {
+                ga *= 0.5;
+            }
+            side = 1;
+        } else {
+            a = x;
+            ga = gx;
+            if side == -1 {
+                gb *= 0.5;
+            }
+            side = -1;
+        }
+    }
+    x.exp()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn poly(re: f64) -> f64 {
+        0.7119 - 2.568e-6 * re + 4.707e-12 * re * re - 4.04e-18 * re.powi(3)
+            + 1.309e-24 * re.powi(4)
+    }
+
+    /// The published constants are the polynomial's values at the bounds: the jump is below 1e-15
+    /// at Re = 1e5 and below 1e-15 at Re = 1.2e6 (measured: 0 and 4.7e-16).
+    #[test]
+    fn conner_fit_is_continuous_at_both_bounds() {
+        let below = conner_cd(CONNER_RE_LOW * (1.0 - 1e-12));
+        let at = conner_cd(CONNER_RE_LOW);
+        assert!((below - at).abs() < 1e-12, "jump at 1e5: {}", below - at);
+        assert!((at - 0.498_260_9).abs() < 1e-12);
+        let below = conner_cd(CONNER_RE_HIGH * (1.0 - 1e-12));
+        let at = conner_cd(CONNER_RE_HIGH);
+        assert!((below - at).abs() < 1e-9, "jump at 1.2e6: {}", below - at);
+        assert!((poly(CONNER_RE_HIGH) - CONNER_CD_SUPERCRITICAL).abs() < 1e-12);
+        assert!((poly(CONNER_RE_LOW) - CONNER_CD_SUBCRITICAL).abs() < 1e-12);
+    }
+
+    #[test]
+    fn conner_horner_form_equals_the_published_polynomial() {
+        for re in [1e5, 2e5, 5e5, 8e5, 1.037e6, 1.19e6] {
+            assert!((conner_cd(re) - poly(re)).abs() < 1e-12, "{re}");
+        }
+        // Minimum of the fit inside the range: 0.11916 at Re ≈ 1.037e6 (a scan of the quartic).
+        assert!((conner_cd(1.037_156e6) - 0.119_16).abs() < 1e-4);
+    }
+
+    #[test]
+    fn conner_re2_cd_is_monotonic_so_the_ascent_rate_is_unique() {
+        let mut last = 0.0;
+        let mut re: f64 = 1e3;
+        while re < 1e7 {
+            let f = conner_cd(re) * re * re;
+            assert!(f > last, "not increasing at Re {re}");
+            last = f;
+            re *= 1.001;
+        }
+    }
+
+    /// Morrison (2013) Fig. 8.13 reads C_d ≈ 0.4 on the Newton plateau (Re 1e3–2e5) and ≈ 0.1
+    /// after the crisis; values of eq 8.83 computed by hand: 24.67 at Re 1, 0.4838 at 1e3,
+    /// 0.4257 at 1e5, 0.0930 at 4e5, 0.1296 at 1e6.
+    #[test]
+    fn morrison_known_values() {
+        for (re, cd) in [
+            (1.0, 24.672_93),
+            (1e3, 0.483_761),
+            (1e5, 0.425_712),
+            (4e5, 0.093_047),
+            (1e6, 0.129_589),
+        ] {
+            assert!(
+                (morrison_cd(re) - cd).abs() < 1e-5,
+                "Re {re}: {}",
+                morrison_cd(re)
+            );
+        }
+        assert!(morrison_cd(0.0).is_finite());
+    }
+
+    #[test]
+    fn morrison_crisis_is_a_local_maximum() {
+        let f = |re: f64| morrison_cd(re) * re * re;
+        let s = MORRISON_CRISIS_RE;
+        assert!(f(s) >= f(s - 200.0) && f(s) >= f(s + 200.0));
+        assert!((f(s) - 1.924_24e10).abs() < 1e6);
+    }
+
+    #[test]
+    fn terminal_speed_balances_the_force() {
+        let (rho, r, mu) = (1.225, 1.0, 1.789e-5);
+        let area = std::f64::consts::PI * r * r;
+        for model in [
+            DragModel::Conner,
+            DragModel::Morrison,
+            DragModel::Constant(0.25),
+        ] {
+            for force in [0.01, 1.0, 10.0, 100.0, 1000.0] {
+                for scale in [0.8, 1.0, 1.2] {
+                    let t = terminal_speed(model, scale, force, rho, r, area, mu);
+                    let re = reynolds_number(rho, r, t.speed_mps, mu);
+                    assert!((re - t.reynolds).abs() <= 1e-6 * re);
+                    let drag = 0.5 * rho * scale * model.cd(re) * area * t.speed_mps.powi(2);
+                    assert!(
+                        (drag - force).abs() < 1e-8 * force,
+                        "{model:?} F {force} s {scale}: drag {drag}"
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn no_lift_no_speed_and_never_nan() {
+        let t = terminal_speed(DragModel::Conner, 1.0, -3.0, 1.2, 1.0, 3.1, 1.8e-5);
+        assert_eq!(t.speed_mps, 0.0);
+        let t = terminal_speed(DragModel::Morrison, 1.0, 0.0, 1.2, 1.0, 3.1, 1.8e-5);
+        assert_eq!(t.speed_mps, 0.0);
+        let t = terminal_speed(DragModel::Conner, 1.0, f64::NAN, 1.2, 1.0, 3.1, 1.8e-5);
+        assert_eq!(t.speed_mps, 0.0);
+    }
+
+    /// Morrison between the crisis maximum and minimum has three roots; the solver takes the
+    /// smallest (Re below 2.4e5).
+    #[test]
+    fn morrison_takes_the_subcritical_root_in_the_crisis() {
+        let (rho, r, mu) = (1.225, 1.0, 1.789e-5);
+        let area = std::f64::consts::PI * r * r;
+        // Choose F so that s·C_d·Re² = 1.6e10 (between 1.36e10 and 1.92e10).
+        let force = 1.6e10 * area * mu * mu / (8.0 * rho * r * r);
+        let t = terminal_speed(DragModel::Morrison, 1.0, force, rho, r, area, mu);
+        assert!(t.reynolds < MORRISON_CRISIS_RE, "{}", t.reynolds);
+    }
+}

@@ -1,0 +1,171 @@
+//! Solar position and the solar constant at the Earth's distance: what the thermal model's solar
+//! terms (paper eqs 7 and 10) need — the Sun's elevation above the horizon at a time and place,
+//! and the top-of-atmosphere flux I_s.
+//!
+//! Algorithm: NOAA Global Monitoring Laboratory "General Solar Position Calculations" (the NOAA
+//! Solar Calculator spreadsheet, after J. Meeus, *Astronomical Algorithms*, 2nd ed., 1998,
+//! chapters 25 and 28). Accuracy about 0.01° for 1800–2100; the elevation returned is geometric
+//! (no refraction: refraction bends the ray, not the energy the canopy intercepts to first order).
+
+use std::f64::consts::PI;
+
+/// Total solar irradiance at 1 AU, W/m² (G. Kopp and J. L. Lean, "A new, lower value of total
+/// solar irradiance", Geophys. Res. Lett. 38, L01706, 2011: 1360.8 ± 0.5; IAU 2015 Resolution B3
+/// nominal 1361).
+pub const SOLAR_CONSTANT_W_M2: f64 = 1361.0;
+
+/// Where the Sun is.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SunPosition {
+    /// Elevation above the horizon, radians (negative: below it).
+    pub elevation_rad: f64,
+    /// Declination, radians.
+    pub declination_rad: f64,
+    /// Earth–Sun distance, AU.
+    pub distance_au: f64,
+    /// Equation of time, minutes (apparent − mean solar time).
+    pub equation_of_time_min: f64,
+}
+
+impl SunPosition {
+    /// (1 AU / R)²: the factor on the solar constant.
+    pub fn distance_factor(&self) -> f64 {
+        1.0 / (self.distance_au * self.distance_au)
+    }
+
+    /// Top-of-atmosphere solar flux I_s = 1361 W/m² · (1 AU/R)², W/m² (paper II.C.1).
+    pub fn solar_flux_w_m2(&self) -> f64 {
+        SOLAR_CONSTANT_W_M2 * self.distance_factor()
+    }
+}
+
+/// Solar position at a Unix time (s, UTC taken as UT; ΔT ≈ 70 s is below the method's accuracy),
+/// latitude (° N) and longitude (° E).
+pub fn sun_position(time_unix_s: f64, lat_deg: f64, lon_deg: f64) -> SunPosition {
+    let d2r = PI / 180.0;
+    // Julian day and Julian century from J2000.0 (Meeus eq 7.1 via the Unix epoch, JD 2440587.5).
+    let jd = time_unix_s / 86_400.0 + 2_440_587.5;
+    let t = (jd - 2_451_545.0) / 36_525.0;
+    // Geometric mean longitude and anomaly of the Sun, degrees (Meeus 25.2, 25.3).
+    let l0 = (280.466_46 + t * (36_000.769_83 + t * 0.000_303_2)).rem_euclid(360.0);
+    let m = 357.529_11 + t * (35_999.050_29 - 0.000_153_7 * t);
+    // Eccentricity of the Earth's orbit (Meeus 25.4).
+    let e = 0.016_708_634 - t * (0.000_042_037 + 0.000_000_126_7 * t);
+    // Equation of the centre, degrees.
+    let mr = m * d2r;
+    let c = mr.sin() * (1.914_602 - t * (0.004_817 + 0.000_014 * t))
+        + (2.0 * mr).sin() * (0.019_993 - 0.000_101 * t)
+        + (3.0 * mr).sin() * 0.000_289;
+    let true_longitude = l0 + c;
+    let true_anomaly = m + c;
+    // Radius vector, AU (Meeus 25.5).
+    let distance_au = 1.000_001_018 * (1.0 - e * e) / (1.0 + e * (true_anomaly * d2r).cos());
+    // Apparent longitude (nutation and aberration), degrees.
+    let omega = (125.04 - 1934.136 * t) * d2r;
+    let lambda = (true_longitude - 0.005_69 - 0.004_78 * omega.sin()) * d2r;
+    // Mean obliquity of the ecliptic (Meeus 22.2), corrected for nutation, degrees.
+    let eps0 =
+        23.0 + (26.0 + (21.448 - t * (46.815 + t * (0.000_59 - t * 0.001_813))) / 60.0) / 60.0;
+    let eps = (eps0 + 0.002_56 * omega.cos()) * d2r;
+    let declination = (eps.sin() * lambda.sin()).asin();
+    // Equation of time, minutes (Meeus 28.3, NOAA form).
+    let y = (eps / 2.0).tan().powi(2);
+    let l0r = l0 * d2r;
+    let eot_rad = y * (2.0 * l0r).sin() - 2.0 * e * mr.sin()
+        + 4.0 * e * y * mr.sin() * (2.0 * l0r).cos()
+        - 0.5 * y * y * (4.0 * l0r).sin()
+        - 1.25 * e * e * (2.0 * mr).sin();
+    let equation_of_time_min = 4.0 * eot_rad / d2r;
+    // True solar time and hour angle.
+    let minutes_of_day = (time_unix_s / 60.0).rem_euclid(1440.0);
+    let true_solar_min = (minutes_of_day + equation_of_time_min + 4.0 * lon_deg).rem_euclid(1440.0);
+    let hour_angle = (true_solar_min / 4.0 - 180.0) * d2r;
+    let lat = lat_deg * d2r;
+    let cos_zenith = (lat.sin() * declination.sin()
+        + lat.cos() * declination.cos() * hour_angle.cos())
+    .clamp(-1.0, 1.0);
+    SunPosition {
+        elevation_rad: PI / 2.0 - cos_zenith.acos(),
+        declination_rad: declination,
+        distance_au,
+        equation_of_time_min,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn unix(y: i32, mo: u32, d: u32, h: u32, mi: u32) -> f64 {
+        use chrono::{TimeZone, Utc};
+        Utc.with_ymd_and_hms(y, mo, d, h, mi, 0)
+            .single()
+            .map(|t| t.timestamp() as f64)
+            .unwrap_or(f64::NAN)
+    }
+
+    /// Meeus (1998) Example 25.a, 1992 October 13.0: apparent declination −7.78507°, R =
+    /// 0.99766 AU. Example 28.b, same instant: equation of time +13.7094 min (3.427351°).
+    #[test]
+    fn meeus_examples_25a_and_28b() {
+        let s = sun_position(unix(1992, 10, 13, 0, 0), 0.0, 0.0);
+        assert!(
+            (s.declination_rad.to_degrees() - -7.785_07).abs() < 0.003,
+            "{}",
+            s.declination_rad.to_degrees()
+        );
+        assert!((s.distance_au - 0.997_66).abs() < 2e-5, "{}", s.distance_au);
+        assert!(
+            (s.equation_of_time_min - 13.709_4).abs() < 0.02,
+            "{}",
+            s.equation_of_time_min
+        );
+    }
+
+    /// At true solar noon the elevation is 90° − |φ − δ|; at the June 2024 solstice
+    /// (2024-06-20 20:51 UTC) δ = +23.44° (the obliquity).
+    #[test]
+    fn solstice_declination_and_noon_elevation() {
+        let t = unix(2024, 6, 20, 20, 51);
+        let s = sun_position(t, 39.0, -76.9);
+        assert!((s.declination_rad.to_degrees() - 23.44).abs() < 0.01);
+        // Solar noon at lon −76.9 on 2024-06-21: 12:00 + 4·76.9 min − EoT ≈ 17:09 UTC.
+        let noon = unix(2024, 6, 21, 12, 0) + 60.0 * (4.0 * 76.9 - s.equation_of_time_min);
+        let at_noon = sun_position(noon, 39.0, -76.9);
+        let expect = 90.0 - (39.0 - at_noon.declination_rad.to_degrees()).abs();
+        assert!((at_noon.elevation_rad.to_degrees() - expect).abs() < 0.01);
+        assert!((expect - 74.43).abs() < 0.02, "{expect}");
+        // Twelve hours later it is night (−(90 − 39 − 23.4)°, midnight sun depression).
+        let midnight = sun_position(noon + 43_200.0, 39.0, -76.9);
+        assert!((midnight.elevation_rad.to_degrees() - -27.57).abs() < 0.05);
+    }
+
+    /// Perihelion 2024-01-03 00:39 UTC at 0.983 307 AU; aphelion 2024-07-05 05:06 UTC at
+    /// 1.016 725 AU (US Naval Observatory, Earth's seasons and apsides 2024). I_s is then 1407.5
+    /// and 1316.6 W/m².
+    #[test]
+    fn earth_sun_distance_at_the_apsides() {
+        let p = sun_position(unix(2024, 1, 3, 0, 39), 0.0, 0.0);
+        assert!(
+            (p.distance_au - 0.983_307).abs() < 5e-5,
+            "{}",
+            p.distance_au
+        );
+        let a = sun_position(unix(2024, 7, 5, 5, 6), 0.0, 0.0);
+        assert!(
+            (a.distance_au - 1.016_725).abs() < 5e-5,
+            "{}",
+            a.distance_au
+        );
+        assert!(
+            (p.solar_flux_w_m2() - 1407.6).abs() < 0.3,
+            "{}",
+            p.solar_flux_w_m2()
+        );
+        assert!(
+            (a.solar_flux_w_m2() - 1316.6).abs() < 0.3,
+            "{}",
+            a.solar_flux_w_m2()
+        );
+    }
+}

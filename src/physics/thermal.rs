@@ -1,0 +1,466 @@
+//! The canopy (film) and lifting-gas thermal model of the paper, section II.C (eqs 4–13, after
+//! D. R. Farley, "BalloonAscent: 3-D Simulation Tool for the Ascent and Float of High-Altitude
+//! Balloons", AIAA 2005-7412). Film temperature T_f and gas temperature T_g are state variables;
+//! this module gives the heat flows on the film (W) and the two temperature rates (K/s).
+//!
+//! Sign convention: every flow in [`HeatFlows`] is positive in the direction the paper's eq 4
+//! adds it to the film, except `convection_to_gas_w` (film → gas, eq 13) and `emitted_ir_w`
+//! (film → space, eq 11), which eq 4 subtracts.
+//!
+//! Beyond the paper's equations habrisk adds one of Farley's terms that the paper leaves out: the
+//! infrared from the sky on the upper part of the canopy (`sky_ir_w`). Without it the film emits
+//! from both faces (eq 11) but receives infrared only from the ground on A_down (eq 9), and a
+//! balloon at rest at night near the ground would run some 30 K below the air; with it the film
+//! in an isothermal black enclosure stays at the enclosure's temperature (Kirchhoff; tested).
+
+use std::f64::consts::PI;
+
+use crate::atmosphere::{G0, P0, R_AIR, R_EARTH, STEFAN_BOLTZMANN, standard_at};
+use crate::weather::{AirState, SurfaceState};
+
+use super::gas::GasProperties;
+use super::sun::SunPosition;
+
+/// Optical and thermal properties of the canopy film.
+///
+/// α + ρ + τ = 1 in each band (absorbed, reflected, transmitted). Sources:
+/// - specific heat 1900 J/(kg·K): natural rubber 1.83–2.0 kJ/(kg·K) near room temperature
+///   (N. Bekkedahl and H. Matheson, J. Res. Natl. Bur. Stand. 15, 503, 1935; Engineering
+///   ToolBox "Specific heat of solids": rubber 2.01); latex balloons are natural rubber;
+/// - infrared absorptivity = emissivity 0.8, reflectivity 0.1, transmissivity 0.1: bulk rubber
+///   has ε = 0.86–0.94 (Incropera & DeWitt, *Fundamentals of Heat and Mass Transfer*, Table
+///   A.11: rubber, soft/hard); a stretched film some tens of µm thick is partly transparent, so
+///   habrisk takes 0.8 with Farley's 0.1/0.1 film reflectivity/transmissivity defaults (as in
+///   EarthSHAB's `radiation.py`);
+/// - solar absorptivity 0.1, reflectivity 0.1, transmissivity 0.8: **assumed** for a thin
+///   translucent latex film — no published measurement of stretched balloon latex was found;
+///   this is the largest uncertainty of the thermal model (see docs/physics.md).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FilmProperties {
+    /// c_c of eq 4, J/(kg·K).
+    pub specific_heat_j_per_kg_k: f64,
+    /// α of eqs 7 and 10.
+    pub solar_absorptivity: f64,
+    /// Reflectivity in the solar band (gives r_eff).
+    pub solar_reflectivity: f64,
+    /// τ of eqs 7 and 10.
+    pub solar_transmissivity: f64,
+    /// α_IR of eqs 9 and 11 (= emissivity, Kirchhoff).
+    pub ir_absorptivity: f64,
+    /// Reflectivity in the infrared band (gives r_eff,IR).
+    pub ir_reflectivity: f64,
+    /// τ_IR of eq 9.
+    pub ir_transmissivity: f64,
+}
+
+/// The latex film habrisk uses (see [`FilmProperties`] for the sources).
+pub const LATEX_FILM: FilmProperties = FilmProperties {
+    specific_heat_j_per_kg_k: 1900.0,
+    solar_absorptivity: 0.1,
+    solar_reflectivity: 0.1,
+    solar_transmissivity: 0.8,
+    ir_absorptivity: 0.8,
+    ir_reflectivity: 0.1,
+    ir_transmissivity: 0.1,
+};
+
+impl FilmProperties {
+    /// Effective absorptivity of the translucent sphere to a beam, α[1 + τ(1 + r_eff)] with
+    /// r_eff = ρ/(1 − ρ) (eqs 7, 9, 10): the first wall absorbs α; what it transmits crosses the
+    /// gas and is absorbed by the far wall after any number of internal reflections.
+    fn absorbed_fraction(alpha: f64, rho: f64, tau: f64) -> f64 {
+        let r_eff = rho / (1.0 - rho);
+        alpha * (1.0 + tau * (1.0 + r_eff))
+    }
+
+    /// α[1 + τ(1 + r_eff)] in the solar band.
+    pub fn solar_absorbed_fraction(&self) -> f64 {
+        Self::absorbed_fraction(
+            self.solar_absorptivity,
+            self.solar_reflectivity,
+            self.solar_transmissivity,
+        )
+    }
+
+    /// α_IR[1 + τ_IR(1 + r_eff,IR)] in the infrared band.
+    pub fn ir_absorbed_fraction(&self) -> f64 {
+        Self::absorbed_fraction(
+            self.ir_absorptivity,
+            self.ir_reflectivity,
+            self.ir_transmissivity,
+        )
+    }
+
+    /// α_IR[2 − α_IR(1 + r_eff,IR)] of eq 11: both faces emit, the inner face's emission is
+    /// partly re-absorbed.
+    pub fn ir_emission_factor(&self) -> f64 {
+        let r_eff = self.ir_reflectivity / (1.0 - self.ir_reflectivity);
+        self.ir_absorptivity * (2.0 - self.ir_absorptivity * (1.0 + r_eff))
+    }
+}
+
+/// Surface albedo when the weather has none: Earth's mean Bond albedo 0.306 (NASA Earth Fact
+/// Sheet), rounded to 0.3.
+pub const DEFAULT_ALBEDO: f64 = 0.3;
+/// Infrared emissivity of the ground, 0.95 (Farley 2005; EarthSHAB `emissGround`).
+pub const GROUND_EMISSIVITY: f64 = 0.95;
+/// Specific heat of dry air at constant pressure, 7/2 R_air = 1004.7 J/(kg·K) (ideal diatomic).
+pub const AIR_CP_J_PER_KG_K: f64 = 3.5 * R_AIR;
+
+/// Ground temperature when the weather has none: the US Standard Atmosphere 1976 temperature at
+/// the terrain height, K.
+pub fn default_ground_temperature_k(terrain_m: f64) -> f64 {
+    standard_at(terrain_m).temperature_k
+}
+
+/// Thermal conductivity of air, W/(m·K): USSA 1976 eq 53,
+/// k = 2.64638e-3 T^1.5 / (T + 245.4·10^(−12/T)).
+pub fn air_thermal_conductivity_w_per_m_k(temperature_k: f64) -> f64 {
+    2.646_38e-3 * temperature_k.powf(1.5)
+        / (temperature_k + 245.4 * 10f64.powf(-12.0 / temperature_k))
+}
+
+/// Direct-beam atmospheric transmissivity from the air mass (Farley 2005):
+/// m = (p/p₀)[√(1229 + (614 sin e)²) − 614 sin e] (m = 1 for the Sun overhead at sea level,
+/// ≈ 35 at the horizon), τ_atm = ½(e^(−0.65 m) + e^(−0.095 m)).
+pub fn direct_transmissivity(pressure_pa: f64, sin_elevation: f64) -> f64 {
+    let s = 614.0 * sin_elevation.max(0.0);
+    let air_mass = (pressure_pa / P0) * ((1229.0 + s * s).sqrt() - s);
+    0.5 * ((-0.65 * air_mass).exp() + (-0.095 * air_mass).exp())
+}
+
+/// Infrared transmissivity of the air between the ground and the balloon (Farley 2005, as in
+/// EarthSHAB `get_earth_IR`): τ_atm,IR = 1.716 − ½(e^(−0.65 p/p₀) + e^(−0.095 p/p₀)): 1.0 at sea
+/// level, 0.716 at the top of the atmosphere.
+pub fn ir_transmissivity(pressure_pa: f64) -> f64 {
+    let x = pressure_pa / P0;
+    1.716 - 0.5 * ((-0.65 * x).exp() + (-0.095 * x).exp())
+}
+
+/// Infrared flux from the sky, W/m² (Farley 2005, as in EarthSHAB `get_sky_IR`):
+/// max(300 − 0.03 z, 50) with z in m.
+pub fn sky_ir_w_m2(alt_m: f64) -> f64 {
+    (300.0 - 0.03 * alt_m).max(50.0)
+}
+
+/// Fraction of the sphere's area that views the Earth, eq 8 divided by 4πr²:
+/// A_down / 4πr² = ½[1 − √(1 − (R_e/(R_e + z))²)] (½ on the ground).
+pub fn earth_view_fraction(height_above_ground_m: f64) -> f64 {
+    let k = R_EARTH / (R_EARTH + height_above_ground_m.max(0.0));
+    0.5 * (1.0 - (1.0 - k * k).max(0.0).sqrt())
+}
+
+/// The radiation environment at one point and time.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Radiation {
+    /// I_s · τ_atm, the direct solar flux reaching the balloon, W/m² (0 at night).
+    pub direct_solar_w_m2: f64,
+    /// a · I_s · sin θ · τ_atm of eq 10, the ground-reflected flux, W/m² (0 at night).
+    pub reflected_solar_w_m2: f64,
+    /// I_gr τ_atm,IR of eq 9, W/m².
+    pub ground_ir_w_m2: f64,
+    /// Sky infrared, W/m².
+    pub sky_ir_w_m2: f64,
+    /// A_down / 4πr² (eq 8).
+    pub earth_view_fraction: f64,
+}
+
+/// The radiation environment from the Sun's position, the air and the ground (eqs 7–10).
+/// Albedo and ground temperature come from `surface` when present, else [`DEFAULT_ALBEDO`] and
+/// [`default_ground_temperature_k`].
+pub fn radiation_environment(
+    sun: &SunPosition,
+    alt_m: f64,
+    air: &AirState,
+    surface: &SurfaceState,
+) -> Radiation {
+    let sin_el = sun.elevation_rad.sin();
+    let albedo = surface
+        .albedo
+        .filter(|a| a.is_finite())
+        .map_or(DEFAULT_ALBEDO, |a| a.clamp(0.0, 1.0));
+    let ground_t = surface
+        .ground_temperature_k
+        .filter(|t| t.is_finite() && *t > 0.0)
+        .unwrap_or_else(|| default_ground_temperature_k(surface.terrain_m));
+    let (direct, reflected) = if sin_el > 0.0 {
+        let i_s = sun.solar_flux_w_m2();
+        let tau = direct_transmissivity(air.pressure_pa, sin_el);
+        (i_s * tau, albedo * i_s * sin_el * tau)
+    } else {
+        // Night: no solar terms.
+        (0.0, 0.0)
+    };
+    let ground_ir = GROUND_EMISSIVITY
+        * STEFAN_BOLTZMANN
+        * ground_t.powi(4)
+        * ir_transmissivity(air.pressure_pa);
+    Radiation {
+        direct_solar_w_m2: direct,
+        reflected_solar_w_m2: reflected,
+        ground_ir_w_m2: ground_ir,
+        sky_ir_w_m2: sky_ir_w_m2(alt_m),
+        earth_view_fraction: earth_view_fraction(alt_m - surface.terrain_m),
+    }
+}
+
+/// What the heat flows depend on besides the radiation.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CanopyState {
+    /// Balloon radius, m.
+    pub radius_m: f64,
+    /// Speed of the balloon relative to the air, m/s.
+    pub airspeed_mps: f64,
+    pub film_temperature_k: f64,
+    pub gas_temperature_k: f64,
+}
+
+/// Heat flows on the film, W.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct HeatFlows {
+    /// Q̇_s, eq 7.
+    pub solar_w: f64,
+    /// Q̇_a, eq 10.
+    pub albedo_w: f64,
+    /// Q̇_e, ground infrared, eq 9.
+    pub ground_ir_w: f64,
+    /// Sky infrared on the upper area (Farley 2005; not in the paper).
+    pub sky_ir_w: f64,
+    /// Q̇_IR, emitted, eq 11 (subtracted).
+    pub emitted_ir_w: f64,
+    /// Q̇_ca, air → film, eq 12.
+    pub convection_from_air_w: f64,
+    /// Q̇_cg, film → gas, eq 13 (subtracted).
+    pub convection_to_gas_w: f64,
+}
+
+impl HeatFlows {
+    /// The numerator of eq 4, W.
+    pub fn net_to_film_w(&self) -> f64 {
+        self.albedo_w + self.solar_w + self.ground_ir_w + self.sky_ir_w + self.convection_from_air_w
+            - self.convection_to_gas_w
+            - self.emitted_ir_w
+    }
+}
+
+/// Natural-convection Nusselt number of a sphere, Nu = 2 + 0.6 Ra^¼ (DESIGN.md; the Ranz–Marshall
+/// form used by Farley 2005).
+pub fn natural_nusselt(rayleigh: f64) -> f64 {
+    2.0 + 0.6 * rayleigh.max(0.0).powf(0.25)
+}
+
+/// Forced-convection Nusselt number of a sphere, Nu = 2 + 0.47 Re^½ Pr^⅓ (Farley 2005).
+pub fn forced_nusselt(reynolds: f64, prandtl: f64) -> f64 {
+    2.0 + 0.47 * reynolds.max(0.0).sqrt() * prandtl.cbrt()
+}
+
+/// Rayleigh number Ra = g β |ΔT| D³ Pr / ν² with β = 1/T (ideal gas).
+fn rayleigh(
+    temperature_k: f64,
+    delta_t_k: f64,
+    diameter_m: f64,
+    kinematic_viscosity: f64,
+    prandtl: f64,
+) -> f64 {
+    G0 / temperature_k * delta_t_k.abs() * diameter_m.powi(3) * prandtl
+        / (kinematic_viscosity * kinematic_viscosity)
+}
+
+/// External heat-transfer coefficient h_ca of eq 12, W/(m²·K): the larger of natural and forced
+/// convection, properties of the air at its temperature, length scale the diameter.
+pub fn air_convection_coefficient(air: &AirState, state: &CanopyState) -> f64 {
+    let t = air.temperature_k;
+    let d = 2.0 * state.radius_m;
+    let mu = crate::atmosphere::air_viscosity_pa_s(t);
+    let k = air_thermal_conductivity_w_per_m_k(t);
+    let pr = AIR_CP_J_PER_KG_K * mu / k;
+    let nu = mu / air.density_kg_m3;
+    let ra = rayleigh(t, state.film_temperature_k - t, d, nu, pr);
+    // Re on the diameter, the same as eq 14's 2ρ r v/μ.
+    let re = air.density_kg_m3 * state.airspeed_mps.abs() * d / mu;
+    natural_nusselt(ra).max(forced_nusselt(re, pr)) * k / d
+}
+
+/// Internal heat-transfer coefficient h_cg of eq 13, W/(m²·K): natural convection of the gas
+/// (Nu = 2 + 0.6 Ra^¼), properties of the gas at its temperature and the outside pressure.
+pub fn gas_convection_coefficient(
+    gas: &GasProperties,
+    pressure_pa: f64,
+    state: &CanopyState,
+) -> f64 {
+    let t = state.gas_temperature_k;
+    let d = 2.0 * state.radius_m;
+    let mu = gas.viscosity_pa_s(t);
+    let k = gas.thermal_conductivity_w_per_m_k(t);
+    let nu = mu / gas.density_kg_m3(pressure_pa, t);
+    let ra = rayleigh(t, state.film_temperature_k - t, d, nu, gas.prandtl());
+    natural_nusselt(ra) * k / d
+}
+
+/// Heat flows on the film (eqs 7–13).
+pub fn heat_flows(
+    film: &FilmProperties,
+    gas: &GasProperties,
+    air: &AirState,
+    rad: &Radiation,
+    state: &CanopyState,
+) -> HeatFlows {
+    let r = state.radius_m;
+    let area = 4.0 * PI * r * r; // whole canopy, m²
+    let a_down = area * rad.earth_view_fraction; // eq 8, m²
+    let a_up = area - a_down;
+    let solar_fraction = film.solar_absorbed_fraction(); // α[1 + τ(1 + r_eff)]
+    let ir_fraction = film.ir_absorbed_fraction(); // α_IR[1 + τ_IR(1 + r_eff)]
+    let t_f = state.film_temperature_k;
+    HeatFlows {
+        // eq 7: α π r² τ_atm I_s [1 + τ(1 + r_eff)]
+        solar_w: PI * r * r * rad.direct_solar_w_m2 * solar_fraction,
+        // eq 10: a α A_down I_s sin θ τ_atm [1 + τ(1 + r_eff)]
+        albedo_w: a_down * rad.reflected_solar_w_m2 * solar_fraction,
+        // eq 9: α_IR A_down I_gr τ_atm,IR [1 + τ_IR(1 + r_eff)]
+        ground_ir_w: a_down * rad.ground_ir_w_m2 * ir_fraction,
+        // Farley's sky term on the rest of the sphere.
+        sky_ir_w: a_up * rad.sky_ir_w_m2 * ir_fraction,
+        // eq 11: 4π r² σ α_IR T_f⁴ [2 − α_IR(1 + r_eff)]
+        emitted_ir_w: area * STEFAN_BOLTZMANN * t_f.powi(4) * film.ir_emission_factor(),
+        // eq 12: 4π r² h_ca (T∞ − T_f)
+        convection_from_air_w: area
+            * air_convection_coefficient(air, state)
+            * (air.temperature_k - t_f),
+        // eq 13: 4π r² h_cg (T_f − T_g)
+        convection_to_gas_w: area
+            * gas_convection_coefficient(gas, air.pressure_pa, state)
+            * (t_f - state.gas_temperature_k),
+    }
+}
+
+/// dT_f/dt, K/s (eq 4): the net heat on the film over c_c m_c.
+pub fn film_temperature_rate_k_per_s(
+    flows: &HeatFlows,
+    film: &FilmProperties,
+    film_mass_kg: f64,
+) -> f64 {
+    flows.net_to_film_w() / (film.specific_heat_j_per_kg_k * film_mass_kg)
+}
+
+/// dT_g/dt, K/s (eq 6) with the volume's own dependence on T_g solved algebraically.
+///
+/// Eq 6: dT_g/dt = Q̇_cg/(c_v m_g) + (1 − γ)(T_g/V) dV/dt. With V = m_g R_g T_g/p (inside
+/// pressure = outside), (1/V) dV/dt = (1/T_g) dT_g/dt − (1/p) dp/dt, so
+/// dT_g/dt · γ = Q̇_cg/(c_v m_g) + (γ − 1) T_g (1/p) dp/dt, i.e.
+/// dT_g/dt = Q̇_cg/(c_p m_g) + ((γ − 1)/γ) T_g (dp/dt)/p, with the hydrostatic
+/// dp/dt = −ρ∞ g w for a balloon rising at w. Helium rising at ambient temperature alone cools
+/// at (γ−1)/γ · g/R_air = 13.7 K/km.
+pub fn gas_temperature_rate_k_per_s(
+    convection_to_gas_w: f64,
+    gas: &GasProperties,
+    gas_mass_kg: f64,
+    gas_temperature_k: f64,
+    air: &AirState,
+    vertical_speed_mps: f64,
+) -> f64 {
+    let dp_dt = -air.density_kg_m3 * G0 * vertical_speed_mps; // Pa/s
+    convection_to_gas_w / (gas.cp_j_per_kg_k() * gas_mass_kg)
+        + (gas.gamma - 1.0) / gas.gamma * gas_temperature_k * dp_dt / air.pressure_pa
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::physics::gas::HELIUM;
+
+    fn air_at(z: f64) -> AirState {
+        let s = standard_at(z);
+        AirState {
+            wind_east_mps: 0.0,
+            wind_north_mps: 0.0,
+            temperature_k: s.temperature_k,
+            pressure_pa: s.pressure_pa,
+            density_kg_m3: s.density_kg_m3,
+        }
+    }
+
+    #[test]
+    fn film_bands_sum_to_one() {
+        let f = LATEX_FILM;
+        assert!(
+            (f.solar_absorptivity + f.solar_reflectivity + f.solar_transmissivity - 1.0).abs()
+                < 1e-12
+        );
+        assert!((f.ir_absorptivity + f.ir_reflectivity + f.ir_transmissivity - 1.0).abs() < 1e-12);
+    }
+
+    /// α + τ + ρ = 1 makes the absorbed fraction of the inner emission α/(1 − ρ), so the net
+    /// emission factor equals the absorbed fraction of an isotropic field: a film in an
+    /// isothermal black enclosure neither heats nor cools (Kirchhoff).
+    #[test]
+    fn film_in_an_isothermal_black_enclosure_stays_in_balance() {
+        let f = LATEX_FILM;
+        assert!((f.ir_emission_factor() - f.ir_absorbed_fraction()).abs() < 1e-12);
+        let t: f64 = 250.0;
+        let black = STEFAN_BOLTZMANN * t.powi(4);
+        let rad = Radiation {
+            direct_solar_w_m2: 0.0,
+            reflected_solar_w_m2: 0.0,
+            ground_ir_w_m2: black,
+            sky_ir_w_m2: black,
+            earth_view_fraction: 0.3,
+        };
+        let mut air = air_at(10_000.0);
+        air.temperature_k = t;
+        let state = CanopyState {
+            radius_m: 2.0,
+            airspeed_mps: 5.0,
+            film_temperature_k: t,
+            gas_temperature_k: t,
+        };
+        let q = heat_flows(&f, &HELIUM, &air, &rad, &state);
+        assert!(q.net_to_film_w().abs() < 1e-9 * q.emitted_ir_w, "{q:?}");
+    }
+
+    #[test]
+    fn transmissivities_and_view_factor_limits() {
+        // Sun overhead at sea level: m = 1, τ = ½(e^−0.65 + e^−0.095) = 0.7158.
+        assert!((direct_transmissivity(P0, 1.0) - 0.715_8).abs() < 1e-4);
+        // Top of the atmosphere: τ = 1.
+        assert!((direct_transmissivity(0.0, 0.3) - 1.0).abs() < 1e-12);
+        assert!((ir_transmissivity(P0) - 1.0).abs() < 1e-3);
+        assert!((ir_transmissivity(0.0) - 0.716).abs() < 1e-12);
+        assert!((earth_view_fraction(0.0) - 0.5).abs() < 1e-12);
+        // 30 km: R/(R+z) = 0.995313, √(1 − k²) = 0.096712, fraction 0.451644.
+        assert!((earth_view_fraction(30_000.0) - 0.451_644).abs() < 1e-5);
+        assert!(sky_ir_w_m2(0.0) == 300.0 && sky_ir_w_m2(20_000.0) == 50.0);
+    }
+
+    #[test]
+    fn air_conductivity_matches_the_1976_table() {
+        // USSA 1976 table: k(288.15 K) = 2.5326e-2 W/(m K); k(216.65 K) = 1.9518e-2.
+        assert!((air_thermal_conductivity_w_per_m_k(288.15) - 2.5326e-2).abs() < 2e-5);
+        assert!((air_thermal_conductivity_w_per_m_k(216.65) - 1.9518e-2).abs() < 2e-5);
+    }
+
+    /// Hand calculation of the forced convection coefficient: sea level, r = 1 m, 5 m/s.
+    /// μ = 1.7894e-5, k = 0.025326, Pr = 1004.7·1.7894e-5/0.025326 = 0.70988,
+    /// Re = 1.225·5·2/1.7894e-5 = 684 587, Nu = 2 + 0.47·827.40·0.89237 = 349.02,
+    /// h = 349.02·0.025326/2 = 4.420 W/(m² K).
+    #[test]
+    fn forced_convection_hand_calculation() {
+        let air = air_at(0.0);
+        let s = CanopyState {
+            radius_m: 1.0,
+            airspeed_mps: 5.0,
+            film_temperature_k: 288.15,
+            gas_temperature_k: 288.15,
+        };
+        let h = air_convection_coefficient(&air, &s);
+        assert!((h - 4.420).abs() < 0.01, "{h}");
+    }
+
+    #[test]
+    fn rising_helium_at_ambient_cools_at_13_7_k_per_km() {
+        let air = air_at(0.0);
+        let rate = gas_temperature_rate_k_per_s(0.0, &HELIUM, 0.5, air.temperature_k, &air, 1.0);
+        // (2/5)·g/R_air = 0.4·9.80665/287.053 = 13.665 K/km.
+        assert!((rate * 1000.0 + 13.665).abs() < 0.01, "{rate}");
+    }
+}
