@@ -1,0 +1,447 @@
+//! Known-answer tests of the balloon physics (issue 4): hand calculations, the burst calculators'
+//! closed form, limit cases of the thermal model, day against night.
+
+use std::path::Path;
+
+use habrisk::atmosphere::{G0, standard_at};
+use habrisk::flight::{Conditions, FlightState, VerticalModel};
+use habrisk::physics::ascent::PhysicalAscent;
+use habrisk::physics::balloon::{AscentDraw, PhysicalBalloon, canopy};
+use habrisk::physics::drag::DragModel;
+use habrisk::physics::gas::HELIUM;
+use habrisk::physics::sun::sun_position;
+use habrisk::physics::thermal::{FilmProperties, LATEX_FILM};
+use habrisk::plan::FlightPlan;
+use habrisk::weather::{AirState, SurfaceState};
+
+const LAT: f64 = 39.0;
+const LON: f64 = -76.9;
+
+fn air_at(z: f64) -> AirState {
+    let s = standard_at(z);
+    AirState {
+        wind_east_mps: 0.0,
+        wind_north_mps: 0.0,
+        temperature_k: s.temperature_k,
+        pressure_pa: s.pressure_pa,
+        density_kg_m3: s.density_kg_m3,
+    }
+}
+
+fn conditions(time_unix_s: f64, z: f64) -> Conditions {
+    Conditions {
+        time_unix_s,
+        air: air_at(z),
+        surface: SurfaceState {
+            terrain_m: 0.0,
+            albedo: None,
+            ground_temperature_k: None,
+        },
+    }
+}
+
+fn state(z: f64, t_gas: f64, t_film: f64) -> FlightState {
+    FlightState {
+        t_s: 0.0,
+        lat_deg: LAT,
+        lon_deg: LON,
+        alt_m: z,
+        gas_temperature_k: t_gas,
+        film_temperature_k: t_film,
+    }
+}
+
+/// A physical plan with the given `[balloon]` body (plus payload and thermal switch).
+fn plan(balloon: &str, payload_kg: f64, thermal: bool) -> habrisk::Result<FlightPlan> {
+    let text = format!(
+        "[launch]\ntime = \"2024-06-21T17:00:00Z\"\nlatitude = 39.0\nlongitude = -76.9\naltitude = 0.0\n\
+         [balloon]\n{balloon}\n[payload]\nmass = {payload_kg}\n[parachute]\ndescent_rate = 5.0\n\
+         [thermal]\nenabled = {thermal}\n"
+    );
+    FlightPlan::parse(&text, Path::new("test-plan.toml"))
+}
+
+fn balloon(body: &str, payload_kg: f64, thermal: bool) -> habrisk::Result<PhysicalBalloon> {
+    PhysicalBalloon::from_plan(&plan(body, payload_kg, thermal)?, &air_at(0.0))
+}
+
+fn unix(text: &str) -> f64 {
+    chrono::DateTime::parse_from_rfc3339(text)
+        .map(|t| t.timestamp() as f64)
+        .unwrap_or(f64::NAN)
+}
+
+/// Hand calculation (USSA 1976 sea level: T 288.15 K, p 101 325 Pa, ρ 1.224999 kg/m³;
+/// R_He = 8314.32/4.002602 = 2077.229 J/(kg K)), k1500 (1.5 kg), 0.6 kg helium, 1 kg payload,
+/// constant C_d 0.25:
+///   V = 0.6 · 2077.229 · 288.15 / 101 325 = 3.544358 m³
+///   ρV = 4.341836 kg; m_sys = 1.5 + 1.0 + 0.6 = 3.1 kg; net = 1.241836 kg
+///   r = (3V/4π)^⅓ = 0.945837 m; A = π r² = 2.810493 m²
+///   w = √(2 g · 1.241836 / (1.225 · 0.25 · 2.810493)) = 5.31959 m/s.
+#[test]
+fn sea_level_ascent_rate_matches_a_hand_calculation() {
+    let b = balloon("type = \"k1500\"\ngas_mass = 0.6\ndrag = 0.25", 1.0, false).expect("valid plan");
+    let ascent = b.ascent(&b.nominal_draw());
+    let at = conditions(0.0, 0.0);
+    let s = state(0.0, at.air.temperature_k, at.air.temperature_k);
+    let w = ascent.rates(&s, &at).vertical_speed_mps;
+    assert!((w - 5.319_59).abs() < 1e-4, "{w}");
+    assert!((ascent.radius_m(&s, &at) - 0.945_837).abs() < 1e-5);
+    assert!((b.system_mass_kg() - 3.1).abs() < 1e-12);
+}
+
+/// "A 1500 g balloon with 2 kg of neck lift and a 1 kg payload rises at about 5 m/s":
+/// m_g = (2 + 1.5)/(R_He/R_air − 1) = 3.5/6.236393 = 0.561222 kg, free lift exactly 1 kg. With
+/// the CUSF constant C_d 0.25 the hand value is 4.8811 m/s; with Conner & Arena's C_d(Re) the
+/// balloon is in the drag crisis (Re ≈ 8.5e5, C_d ≈ 0.132) and rises at 6.71 m/s.
+#[test]
+fn a_1500_g_balloon_with_2_kg_neck_lift_rises_at_about_5_m_s() {
+    let at = conditions(0.0, 0.0);
+    let s = state(0.0, at.air.temperature_k, at.air.temperature_k);
+    let cusf = balloon("type = \"k1500\"\nneck_lift = 2.0\ndrag = 0.25", 1.0, false).expect("plan");
+    assert!((cusf.gas_mass_kg() - 0.561_222).abs() < 1e-6);
+    assert!((cusf.free_lift_kg - 1.0).abs() < 1e-9);
+    let w_cusf = cusf.ascent(&cusf.nominal_draw()).rates(&s, &at).vertical_speed_mps;
+    assert!((w_cusf - 4.8811).abs() < 1e-3, "{w_cusf}");
+    let conner = balloon("type = \"k1500\"\nneck_lift = 2.0", 1.0, false).expect("plan");
+    let a = conner.ascent(&conner.nominal_draw());
+    let d = a.detail(&s, &at);
+    assert!((d.rates.vertical_speed_mps - 6.7148).abs() < 1e-3, "{:?}", d);
+    assert!(d.reynolds > 8.4e5 && d.reynolds < 8.6e5 && (d.cd - 0.1321).abs() < 1e-3);
+    // The same with Morrison's sphere: also supercritical, a little faster or slower but ~5–7.
+    let morrison = balloon("type = \"k1500\"\nneck_lift = 2.0\ndrag = \"morrison\"", 1.0, false)
+        .expect("plan");
+    let w_m = morrison.ascent(&morrison.nominal_draw()).rates(&s, &at).vertical_speed_mps;
+    assert!(w_m > 4.0 && w_m < 8.0, "{w_m}");
+}
+
+#[test]
+fn draws_scale_gas_mass_and_drag() {
+    let b = balloon("type = \"k1500\"\ngas_mass = 0.6\ndrag = 0.25", 1.0, false).expect("plan");
+    let at = conditions(0.0, 0.0);
+    let s = state(0.0, at.air.temperature_k, at.air.temperature_k);
+    let nominal = b.ascent(&b.nominal_draw()).rates(&s, &at).vertical_speed_mps;
+    let draw = AscentDraw {
+        gas_mass_factor: 1.0,
+        drag_scale: 1.21,
+        burst_diameter_m: 9.0,
+    };
+    let a = b.ascent(&draw);
+    // Constant C_d: w ∝ 1/√s.
+    assert!((a.rates(&s, &at).vertical_speed_mps - nominal / 1.1).abs() < 1e-9);
+    assert_eq!(a.burst_diameter_m(), 9.0);
+    let more_gas = b.ascent(&AscentDraw {
+        gas_mass_factor: 1.05,
+        ..b.nominal_draw()
+    });
+    assert!((more_gas.gas_mass_kg() - 0.63).abs() < 1e-12);
+    assert!(more_gas.rates(&s, &at).vertical_speed_mps > nominal);
+}
+
+/// A constant-C_d, thermal-off balloon marched up through the standard atmosphere until 2r = D,
+/// against the burst calculators' closed form (CUSF burst calculator): h = −H ln(V_launch /
+/// V_burst) with H = 7238.3 m and V_launch at sea level (288.15 K, 101 325 Pa). With the gas at
+/// ambient the burst is geometric: V = m_g R_g T(z)/p(z) = π D³/6. Measured: k1500 (D 9.44 m)
+/// with 0.6 kg helium, closed form 34 907 m, USSA 1976 34 019 m (−887 m); h1200 (9.1 m) with
+/// 0.5 kg, 35 430 m against 34 483 m (−947 m); k600 (6.02 m) with 0.25 kg, 31 475 m against
+/// 30 981 m (−493 m). The standard atmosphere lowers the burst by 1.6–2.7 %: its pressure falls
+/// faster than e^(−z/7238 m) (mean pressure scale height from the ground to 34 km: 6.78 km), and
+/// that outweighs the cold air's shrinking of the gas (T/T₀ = 0.82 at 34 km), which the closed
+/// form also ignores.
+#[test]
+fn burst_altitude_against_the_closed_form_isothermal_estimate() {
+    for (code, gas_kg, closed_form_m, marched_m) in [
+        ("k1500", 0.6, 34_907.0, 34_019.0),
+        ("h1200", 0.5, 35_430.0, 34_483.0),
+        ("k600", 0.25, 31_475.0, 30_981.0),
+    ] {
+        let b = balloon(&format!("type = \"{code}\"\ngas_mass = {gas_kg}\ndrag = 0.25"), 0.5, false)
+            .expect("plan");
+        let a = b.ascent(&b.nominal_draw());
+        let d = b.nominal_burst_diameter_m();
+        let v_launch = canopy(&HELIUM, gas_kg, 288.15, 101_325.0).volume_m3;
+        let v_burst = std::f64::consts::PI * d.powi(3) / 6.0;
+        let h_closed = -7238.3 * (v_launch / v_burst).ln();
+        // March up 1 m at a time until the terminator changes sign, then interpolate.
+        let mut z = 0.0;
+        let f = |z: f64| {
+            let at = conditions(0.0, z);
+            a.terminator(&state(z, 0.0, 0.0), &at).unwrap_or(f64::NAN)
+        };
+        let mut prev = f(z);
+        assert!(prev < 0.0);
+        while z < 50_000.0 {
+            let next = f(z + 1.0);
+            if next >= 0.0 {
+                z += -prev / (next - prev);
+                break;
+            }
+            prev = next;
+            z += 1.0;
+        }
+        eprintln!(
+            "{code}: closed form {h_closed:.0} m, standard atmosphere {z:.0} m ({:+.0} m)",
+            z - h_closed
+        );
+        assert!((h_closed - closed_form_m).abs() < 2.0, "{code} closed {h_closed}");
+        assert!((z - marched_m).abs() < 2.0, "{code} marched {z}");
+
+        assert!((z - h_closed).abs() < 0.03 * h_closed);
+    }
+}
+
+#[test]
+fn with_the_thermal_model_off_the_gas_is_at_ambient() {
+    let b = balloon("type = \"k1500\"\nneck_lift = 2.0", 1.0, false).expect("plan");
+    let a = b.ascent(&b.nominal_draw());
+    assert!(!a.thermal_enabled());
+    let at = conditions(unix("2024-06-21T17:00:00Z"), 12_000.0);
+    let t_air = at.air.temperature_k;
+    let reference = a.rates(&state(12_000.0, t_air, t_air), &at);
+    for (tg, tf) in [(400.0, 150.0), (100.0, 300.0)] {
+        let s = state(12_000.0, tg, tf);
+        let r = a.rates(&s, &at);
+        assert_eq!(r, reference);
+        assert_eq!(r.gas_temperature_rate_k_per_s, 0.0);
+        assert_eq!(r.film_temperature_rate_k_per_s, 0.0);
+        assert_eq!(
+            a.radius_m(&s, &at),
+            canopy(&HELIUM, b.gas_mass_kg(), t_air, at.air.pressure_pa).radius_m
+        );
+    }
+}
+
+/// RK4 of (T_g, T_f) for a balloon held at one altitude (a floater: w = 0).
+fn relax(a: &PhysicalAscent, at: &Conditions, z: f64, tg0: f64, tf0: f64, seconds: f64) -> (f64, f64) {
+    let (mut tg, mut tf) = (tg0, tf0);
+    let dt = 0.5;
+    let f = |tg: f64, tf: f64| {
+        let r = a.rates(&state(z, tg, tf), at);
+        assert_eq!(r.vertical_speed_mps, 0.0);
+        (r.gas_temperature_rate_k_per_s, r.film_temperature_rate_k_per_s)
+    };
+    let mut t = 0.0;
+    while t < seconds {
+        let k1 = f(tg, tf);
+        let k2 = f(tg + 0.5 * dt * k1.0, tf + 0.5 * dt * k1.1);
+        let k3 = f(tg + 0.5 * dt * k2.0, tf + 0.5 * dt * k2.1);
+        let k4 = f(tg + dt * k3.0, tf + dt * k3.1);
+        tg += dt / 6.0 * (k1.0 + 2.0 * k2.0 + 2.0 * k3.0 + k4.0);
+        tf += dt / 6.0 * (k1.1 + 2.0 * k2.1 + 2.0 * k3.1 + k4.1);
+        t += dt;
+    }
+    (tg, tf)
+}
+
+/// A floater: 0.3 kg of helium under a 1.5 kg envelope and 5 kg payload cannot rise (w = 0).
+fn floater(film: FilmProperties) -> PhysicalAscent {
+    PhysicalAscent::new(&HELIUM, 0.3, 1.5, 5.0, DragModel::Conner, 1.0, 9.44, Some(film))
+}
+
+/// Limit case: no sun (midnight) and no radiation exchange (a film with no infrared
+/// absorptivity/emissivity): convection alone brings film and gas to the air temperature.
+#[test]
+fn without_sun_and_radiation_film_and_gas_relax_to_the_air_temperature() {
+    let no_ir = FilmProperties {
+        ir_absorptivity: 0.0,
+        ir_reflectivity: 0.0,
+        ir_transmissivity: 1.0,
+        ..LATEX_FILM
+    };
+    let a = floater(no_ir);
+    let midnight = unix("2024-06-21T05:10:00Z");
+    assert!(sun_position(midnight, LAT, LON).elevation_rad < 0.0);
+    for z in [0.0, 10_000.0] {
+        let at = conditions(midnight, z);
+        let t_air = at.air.temperature_k;
+        let (tg, tf) = relax(&a, &at, z, t_air + 20.0, t_air - 15.0, 4.0 * 3600.0);
+        assert!((tg - t_air).abs() < 0.05, "z {z}: gas {tg} air {t_air}");
+        assert!((tf - t_air).abs() < 0.05, "z {z}: film {tf} air {t_air}");
+        // Gas and film at the air temperature are a fixed point.
+        let r = a.rates(&state(z, t_air, t_air), &at);
+        assert!(r.gas_temperature_rate_k_per_s.abs() < 1e-12);
+        assert!(r.film_temperature_rate_k_per_s.abs() < 1e-12);
+    }
+}
+
+/// With the full radiation model at night the film radiates more than it receives and settles
+/// below the air (at sea level by 8.4 K; the gas follows it); in sunshine it settles above.
+#[test]
+fn at_rest_the_film_runs_cold_at_night_and_warm_in_the_sun() {
+    let a = floater(LATEX_FILM);
+    let at_night = conditions(unix("2024-06-21T05:10:00Z"), 0.0);
+    let t_air = at_night.air.temperature_k;
+    let (tg, tf) = relax(&a, &at_night, 0.0, t_air, t_air, 4.0 * 3600.0);
+    eprintln!("night, at rest, sea level: film {:+.2} K, gas {:+.2} K", tf - t_air, tg - t_air);
+    assert!(tf < t_air - 2.0 && tf > t_air - 20.0, "{tf}");
+    assert!((tg - tf).abs() < 0.1);
+    let at_noon = conditions(unix("2024-06-21T17:10:00Z"), 0.0);
+    let (tg, tf) = relax(&a, &at_noon, 0.0, t_air, t_air, 4.0 * 3600.0);
+    eprintln!("noon, at rest, sea level: film {:+.2} K, gas {:+.2} K", tf - t_air, tg - t_air);
+    assert!(tf > t_air + 1.0, "{tf}");
+}
+
+struct AscentSummary {
+    gas_minus_air_k: f64,
+    film_minus_air_k: f64,
+    burst_alt_m: f64,
+    seconds: f64,
+}
+
+/// A simple RK4 ascent of (z, T_g, T_f) through the standard atmosphere, no wind, from sea level
+/// with gas and film at ambient, until burst; temperatures compared with the air at `probe_m`.
+fn fly(a: &PhysicalAscent, launch_unix: f64, probe_m: f64) -> AscentSummary {
+    let dt = 1.0;
+    let t0 = standard_at(0.0).temperature_k;
+    let (mut z, mut tg, mut tf, mut t) = (0.0, t0, t0, 0.0);
+    let mut probe = (f64::NAN, f64::NAN);
+    let f = |t: f64, z: f64, tg: f64, tf: f64| {
+        let mut s = state(z, tg, tf);
+        s.t_s = t;
+        let r = a.rates(&s, &conditions(launch_unix + t, z));
+        (r.vertical_speed_mps, r.gas_temperature_rate_k_per_s, r.film_temperature_rate_k_per_s)
+    };
+    while t < 6.0 * 3600.0 {
+        let k1 = f(t, z, tg, tf);
+        let k2 = f(t + 0.5 * dt, z + 0.5 * dt * k1.0, tg + 0.5 * dt * k1.1, tf + 0.5 * dt * k1.2);
+        let k3 = f(t + 0.5 * dt, z + 0.5 * dt * k2.0, tg + 0.5 * dt * k2.1, tf + 0.5 * dt * k2.2);
+        let k4 = f(t + dt, z + dt * k3.0, tg + dt * k3.1, tf + dt * k3.2);
+        let z_new = z + dt / 6.0 * (k1.0 + 2.0 * k2.0 + 2.0 * k3.0 + k4.0);
+        tg += dt / 6.0 * (k1.1 + 2.0 * k2.1 + 2.0 * k3.1 + k4.1);
+        tf += dt / 6.0 * (k1.2 + 2.0 * k2.2 + 2.0 * k3.2 + k4.2);
+        if z < probe_m && z_new >= probe_m {
+            let at = conditions(launch_unix + t + dt, z_new);
+            let t_air = at.air.temperature_k;
+            // The gas temperature the model uses (the air's with the thermal model off).
+            let t_gas = a.gas_temperature_k(&state(z_new, tg, tf), &at);
+            let t_film = if a.thermal_enabled() { tf } else { t_air };
+            probe = (t_gas - t_air, t_film - t_air);
+        }
+        z = z_new;
+        t += dt;
+        let burst = a
+            .terminator(&state(z, tg, tf), &conditions(launch_unix + t, z))
+            .unwrap_or(0.0);
+        if burst >= 0.0 {
+            break;
+        }
+    }
+    AscentSummary {
+        gas_minus_air_k: probe.0,
+        film_minus_air_k: probe.1,
+        burst_alt_m: z,
+        seconds: t,
+    }
+}
+
+/// A daytime ascent (launch at local solar noon, 2024-06-21, 39° N 76.9° W) against a night one
+/// (local midnight): the gas is warmer by day, so the balloon is bigger, rises faster and bursts
+/// lower; thermal off sits between... not necessarily, so only day vs night is asserted.
+#[test]
+fn a_daytime_ascent_is_warmer_than_a_night_one() {
+    let b = balloon("type = \"k1500\"\nneck_lift = 2.0", 1.0, true).expect("plan");
+    let a = b.ascent(&b.nominal_draw());
+    assert!(a.thermal_enabled());
+    let day = fly(&a, unix("2024-06-21T17:09:00Z"), 20_000.0);
+    let night = fly(&a, unix("2024-06-21T05:09:00Z"), 20_000.0);
+    let off = balloon("type = \"k1500\"\nneck_lift = 2.0", 1.0, false).expect("plan");
+    let ambient = fly(&off.ascent(&off.nominal_draw()), unix("2024-06-21T17:09:00Z"), 20_000.0);
+    for (name, s) in [("day", &day), ("night", &night), ("thermal off", &ambient)] {
+        eprintln!(
+            "{name}: at 20 km gas {:+.1} K film {:+.1} K vs air; burst {:.0} m after {:.0} s",
+            s.gas_minus_air_k, s.film_minus_air_k, s.burst_alt_m, s.seconds
+        );
+    }
+    assert!(day.gas_minus_air_k > night.gas_minus_air_k + 5.0);
+    assert!(day.film_minus_air_k > night.film_minus_air_k);
+    assert!(day.seconds < night.seconds);
+    assert_eq!(ambient.gas_minus_air_k, 0.0);
+    // All three burst between 25 and 40 km.
+    for s in [&day, &night, &ambient] {
+        assert!(s.burst_alt_m > 25_000.0 && s.burst_alt_m < 40_000.0, "{}", s.burst_alt_m);
+    }
+}
+
+#[test]
+fn the_terminator_is_negative_at_launch_and_crosses_zero_at_burst() {
+    let b = balloon("type = \"k1500\"\nneck_lift = 2.0", 1.0, false).expect("plan");
+    let a = b.ascent(&b.nominal_draw());
+    let at = conditions(0.0, 0.0);
+    let s = state(0.0, 288.15, 288.15);
+    let term = a.terminator(&s, &at).unwrap_or(f64::NAN);
+    assert!((term - (b.launch_diameter_m - 9.44)).abs() < 1e-9, "{term}");
+    assert!((b.launch_diameter_m - 1.850_01).abs() < 1e-4);
+    let high = conditions(0.0, 40_000.0);
+    assert!(a.terminator(&state(40_000.0, 0.0, 0.0), &high).unwrap_or(f64::NAN) > 0.0);
+}
+
+#[test]
+fn neck_lift_and_gas_mass_describe_the_same_balloon() {
+    let a = balloon("type = \"k1500\"\nneck_lift = 2.0", 1.0, true).expect("plan");
+    let b = balloon(&format!("type = \"k1500\"\ngas_mass = {}", a.gas_mass_kg()), 1.0, true)
+        .expect("plan");
+    assert!((b.neck_lift_kg - 2.0).abs() < 1e-12);
+    assert!((a.free_lift_kg - b.free_lift_kg).abs() < 1e-12);
+    // Overrides win over the table.
+    let c = balloon("type = \"k1500\"\nmass = 1.6\nburst_diameter = 10.0\nneck_lift = 2.0", 1.0, true)
+        .expect("plan");
+    assert_eq!((c.balloon_mass_kg, c.nominal_burst_diameter_m()), (1.6, 10.0));
+    // Hydrogen: ρ_air/ρ_H2 = R_H2/R_air = 14.368, so 2 kg neck lift needs 0.2608 kg.
+    let h = balloon("type = \"k1500\"\ngas = \"hydrogen\"\nneck_lift = 2.0", 1.0, true).expect("plan");
+    assert!((h.gas_mass_kg() - 3.5 / (4124.5 / 287.053 - 1.0)).abs() < 2e-4);
+    let text = a.describe();
+    assert!(text.contains("k1500 (Kaymont)") && text.contains("helium") && text.contains("free lift 1.000 kg"), "{text}");
+}
+
+fn input_error(r: habrisk::Result<PhysicalBalloon>) -> (String, String, String) {
+    match r {
+        Err(habrisk::Error::Input { file, place, reason }) => (file, place, reason),
+        other => panic!("expected bad input, got {other:?}"),
+    }
+}
+
+#[test]
+fn impossible_balloons_are_bad_input_that_says_why() {
+    let (file, place, reason) = input_error(balloon("type = \"k1501\"\nneck_lift = 2.0", 1.0, true));
+    assert_eq!((file.as_str(), place.as_str()), ("test-plan.toml", "balloon.type"));
+    assert_eq!(reason, "unknown balloon `k1501`: see `habrisk balloons`");
+
+    let (_, place, reason) = input_error(balloon("type = \"k1500\"\nneck_lift = 0.8", 1.0, true));
+    assert_eq!(place, "balloon.neck_lift");
+    assert!(reason.starts_with("free lift is negative: add gas"), "{reason}");
+
+    // 0.35 kg of helium under a 1.5 kg balloon: neck lift 0.68 kg, less than the 1 kg payload.
+    let (_, place, reason) = input_error(balloon("type = \"k1500\"\ngas_mass = 0.35", 1.0, true));
+    assert_eq!(place, "balloon.gas_mass");
+    assert!(reason.starts_with("free lift is negative: add gas"), "{reason}");
+
+    // A k50 (burst diameter 0.88 m) with 1 kg of neck lift is 1.24 m across on the ground.
+    let (_, place, reason) = input_error(balloon("type = \"k50\"\nneck_lift = 1.0", 0.2, true));
+    assert_eq!(place, "balloon.type");
+    assert!(reason.contains("burst diameter 0.88 m") && reason.contains("burst on the ground"), "{reason}");
+    let (_, place, _) = input_error(balloon("type = \"k1500\"\nburst_diameter = 1.0\nneck_lift = 2.0", 1.0, true));
+    assert_eq!(place, "balloon.burst_diameter");
+}
+
+/// Rates never become NaN at odd states (cold gas, hot film, thin air), and a floater gives 0.
+#[test]
+fn rates_are_finite_over_the_flight_envelope() {
+    let b = balloon("type = \"k1500\"\nneck_lift = 2.0", 1.0, true).expect("plan");
+    let a = b.ascent(&b.nominal_draw());
+    let noon = unix("2024-06-21T17:09:00Z");
+    for z in [0.0, 5_000.0, 11_000.0, 20_000.0, 30_000.0, 36_000.0] {
+        for (tg, tf) in [(150.0, 150.0), (350.0, 200.0), (220.0, 330.0)] {
+            for t in [noon, noon + 43_200.0] {
+                let r = a.rates(&state(z, tg, tf), &conditions(t, z));
+                assert!(r.vertical_speed_mps.is_finite() && r.vertical_speed_mps >= 0.0);
+                assert!(r.gas_temperature_rate_k_per_s.is_finite());
+                assert!(r.film_temperature_rate_k_per_s.is_finite());
+            }
+        }
+    }
+    let heavy = floater(LATEX_FILM);
+    let at = conditions(noon, 0.0);
+    assert_eq!(heavy.rates(&state(0.0, 288.15, 288.15), &at).vertical_speed_mps, 0.0);
+    // Gravity is the shared constant.
+    assert_eq!(G0, 9.80665);
+}
