@@ -1,1 +1,597 @@
-//! placeholder, filled in by its owner
+//! The compact 4-D weather cube (time, isobaric level, latitude, longitude) of f32 values, the
+//! region it is cropped to on load ([`CropRegion`]) and the paper's interpolation (section IV).
+//!
+//! Storage: one contiguous `Vec<f32>` in the order time → latitude (south to north) → longitude
+//! (west to east) → level (bottom to top) → field (geometric height z, u, v, T). A column's 31
+//! levels are 496 contiguous bytes, so one interpolation touches 8 short runs of memory.
+//!
+//! Interpolation (paper IV; Tawhiri's `interpolate.pyx` does the same):
+//! 1. linear in latitude, longitude and time: the 8 surrounding grid columns get trilinear
+//!    weights;
+//! 2. vertically, the level heights are interpolated with those weights and the two levels whose
+//!    interpolated geometric heights bracket the altitude are found (binary search: the heights of
+//!    a column increase with level, checked on load, so their weighted mean does too);
+//! 3. wind and temperature are linear in height between the two levels, pressure log-linear
+//!    (exponential in height, ln p linear), density from the ideal gas law ρ = p/(R T).
+//!
+//! Heights: GFS HGT is geopotential height (gpm); the loader converts it to geometric height
+//! with [`crate::atmosphere::geometric_from_geopotential`] (USSA 1976 eq 18 inverted) before it
+//! reaches the cube, so every height here is geometric metres above mean sea level.
+//!
+//! Vertical edges:
+//! - above the top level's height: `Err(OutOfCoverage)` (the member ends `left_coverage`);
+//! - below the lowest level, down to [`BELOW_LOWEST_MARGIN_M`] under it: wind keeps the lowest
+//!   level's value, temperature follows the standard lapse rate 6.5 K/km downwards and pressure the
+//!   barometric formula with that lapse rate (USSA 1976 eq 33a); further down `Err(OutOfCoverage)`.
+//!
+//! Outside the cube's box or time interval every query is `Err(OutOfCoverage)`, never clamped.
+
+use super::{Coverage, OutOfCoverage};
+use crate::atmosphere::{G0, R_AIR, R_EARTH};
+
+/// How far below its lowest isobaric level the cube extrapolates, m. 1 000 hPa lies within a few
+/// hundred metres of sea level, so a launch at the Dead Sea (−430 m) is covered; a file that stops
+/// at 850 hPa does not silently invent the boundary layer.
+pub const BELOW_LOWEST_MARGIN_M: f64 = 1_000.0;
+
+/// Temperature lapse rate used below the lowest level, K/m (USSA 1976 first layer).
+const LAPSE_BELOW_K_PER_M: f64 = 0.0065;
+
+/// Fields stored per level.
+const NF: usize = 4;
+
+/// The region and time a flight can reach; the cube keeps only the grid points that bracket it.
+/// Longitudes in −180..180; `lon_min_deg > lon_max_deg` means the box crosses the antimeridian;
+/// `lon_min_deg = -180, lon_max_deg = 180` is every longitude.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CropRegion {
+    pub lat_min_deg: f64,
+    pub lat_max_deg: f64,
+    pub lon_min_deg: f64,
+    pub lon_max_deg: f64,
+    pub time_start_unix_s: f64,
+    pub time_end_unix_s: f64,
+}
+
+impl CropRegion {
+    /// Horizontal speed assumed for the crop margin, m/s: above the strongest jet-stream cores
+    /// (about 100 m/s; a balloon spends only part of its flight in them).
+    pub const MARGIN_SPEED_MPS: f64 = 100.0;
+    /// Cap of the horizontal margin, m (a 0.25° cube of ±22° latitude stays well under 1 GB
+    /// for a day of hourly fields).
+    pub const MAX_MARGIN_M: f64 = 2_500_000.0;
+    /// Time margin before launch and after the longest flight, s (launch-time spread).
+    pub const TIME_MARGIN_S: f64 = 3_600.0;
+
+    /// Everything within `MARGIN_SPEED_MPS × max_duration_s` (capped at `MAX_MARGIN_M`) of the
+    /// launch along a great circle, from `TIME_MARGIN_S` before launch to `TIME_MARGIN_S` after
+    /// the longest flight. The box is the exact bounding box of the spherical cap (J. P.
+    /// Matuschek, "Finding points within a distance of a latitude/longitude using bounding
+    /// coordinates", 2010: Δλ = asin(sin δ / cos φ)); a cap over a pole takes every longitude.
+    pub fn around_launch(
+        lat_deg: f64,
+        lon_deg: f64,
+        launch_unix_s: f64,
+        max_duration_s: f64,
+    ) -> CropRegion {
+        let margin_m = (Self::MARGIN_SPEED_MPS * max_duration_s.max(0.0)).min(Self::MAX_MARGIN_M);
+        let delta = margin_m / R_EARTH; // angular radius, rad
+        let phi = lat_deg.to_radians();
+        let lat_min = (phi - delta).to_degrees();
+        let lat_max = (phi + delta).to_degrees();
+        let (lon_min, lon_max) = if lat_min <= -90.0 || lat_max >= 90.0 || delta.sin() >= phi.cos()
+        {
+            (-180.0, 180.0)
+        } else {
+            let dlon = (delta.sin() / phi.cos()).asin().to_degrees();
+            (wrap_lon(lon_deg - dlon), wrap_lon(lon_deg + dlon))
+        };
+        CropRegion {
+            lat_min_deg: lat_min.max(-90.0),
+            lat_max_deg: lat_max.min(90.0),
+            lon_min_deg: lon_min,
+            lon_max_deg: lon_max,
+            time_start_unix_s: launch_unix_s - Self::TIME_MARGIN_S,
+            time_end_unix_s: launch_unix_s + max_duration_s.max(0.0) + Self::TIME_MARGIN_S,
+        }
+    }
+
+    /// The eastward width of the longitude range, degrees (360 for every longitude).
+    pub fn lon_width_deg(&self) -> f64 {
+        let w = self.lon_max_deg - self.lon_min_deg;
+        if w >= 360.0 || (self.lon_min_deg <= -180.0 && self.lon_max_deg >= 180.0) {
+            360.0
+        } else {
+            w.rem_euclid(360.0)
+        }
+    }
+}
+
+/// A longitude in −180..180 (180 itself maps to −180).
+pub fn wrap_lon(lon_deg: f64) -> f64 {
+    (lon_deg + 180.0).rem_euclid(360.0) - 180.0
+}
+
+/// The horizontal axes of a cube: latitude `lat0_deg + i·dlat_deg` (i < nlat, south to north),
+/// longitude `lon0_deg + j·dlon_deg` (j < nlon, west to east, lon0 in −180..180). `lon_wraps`:
+/// the columns go round the globe and the last one neighbours the first.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CubeAxes {
+    pub lat0_deg: f64,
+    pub dlat_deg: f64,
+    pub nlat: usize,
+    pub lon0_deg: f64,
+    pub dlon_deg: f64,
+    pub nlon: usize,
+    pub lon_wraps: bool,
+}
+
+/// A 2-D surface field through time (albedo, ground temperature): values `[t][lat][lon]` on the
+/// cube's axes at its own valid times.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SurfaceSeries {
+    pub times_unix_s: Vec<f64>,
+    pub values: Vec<f32>,
+}
+
+/// Horizontal and time location of a point: the 8 column offsets into `data` and their weights.
+#[derive(Clone, Copy, Debug)]
+struct Corners {
+    base: [usize; 8],
+    w: [f64; 8],
+    /// The 4 horizontal cells (for 2-D fields) and their bilinear weights.
+    cell: [usize; 4],
+    wh: [f64; 4],
+    /// Time fraction between the two times.
+    ft: f64,
+}
+
+/// The weather cube. Build it with [`Cube::new`]; query it with [`Cube::air_at`] and
+/// [`Cube::surface_at`].
+#[derive(Clone, Debug)]
+pub struct Cube {
+    axes: CubeAxes,
+    times_unix_s: Vec<f64>,
+    levels_pa: Vec<f64>,
+    ln_p: Vec<f64>,
+    data: Vec<f32>,
+    terrain_m: Vec<f32>,
+    albedo: Option<SurfaceSeries>,
+    ground_temperature: Option<SurfaceSeries>,
+}
+
+/// What the interpolation returns, in SI units.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CubeAir {
+    pub u_mps: f64,
+    pub v_mps: f64,
+    pub temperature_k: f64,
+    pub pressure_pa: f64,
+}
+
+impl Cube {
+    /// Assemble a cube. `levels_pa` strictly decreasing (bottom to top); `data` in the storage
+    /// order of the module doc with `z` geometric metres; `terrain_m` `[lat][lon]`. The error text
+    /// says which invariant the data break (the loader wraps it with the file name).
+    #[allow(clippy::too_many_arguments)]
+    pub fn new(
+        axes: CubeAxes,
+        times_unix_s: Vec<f64>,
+        levels_pa: Vec<f64>,
+        data: Vec<f32>,
+        terrain_m: Vec<f32>,
+        albedo: Option<SurfaceSeries>,
+        ground_temperature: Option<SurfaceSeries>,
+    ) -> Result<Cube, String> {
+        let nlev = levels_pa.len();
+        if axes.nlat < 2 || axes.nlon < 2 {
+            return Err(format!(
+                "the grid needs at least 2 latitudes and 2 longitudes in the region, has {}×{}",
+                axes.nlat, axes.nlon
+            ));
+        }
+        if !(axes.dlat_deg > 0.0 && axes.dlon_deg > 0.0) {
+            return Err("grid increments must be positive".into());
+        }
+        if times_unix_s.is_empty() || times_unix_s.windows(2).any(|w| w[1] <= w[0]) {
+            return Err("valid times must be present and strictly increasing".into());
+        }
+        if nlev < 2 {
+            return Err(format!("a flight needs at least 2 isobaric levels, found {nlev}"));
+        }
+        if levels_pa.windows(2).any(|w| w[1] >= w[0]) || levels_pa.iter().any(|p| *p <= 0.0) {
+            return Err("isobaric levels must be positive and strictly decreasing".into());
+        }
+        let n_cols = times_unix_s.len() * axes.nlat * axes.nlon;
+        if data.len() != n_cols * nlev * NF {
+            return Err(format!(
+                "cube has {} values, expected {}",
+                data.len(),
+                n_cols * nlev * NF
+            ));
+        }
+        let n2 = axes.nlat * axes.nlon;
+        if terrain_m.len() != n2 {
+            return Err("terrain grid does not match the cube".into());
+        }
+        for s in [&albedo, &ground_temperature].into_iter().flatten() {
+            if s.times_unix_s.is_empty() || s.values.len() != s.times_unix_s.len() * n2 {
+                return Err("surface field does not match the cube grid".into());
+            }
+        }
+        if let Some(bad) = data.iter().position(|x| !x.is_finite()) {
+            return Err(format!(
+                "missing or non-finite value in the isobaric fields (point {})",
+                bad / NF
+            ));
+        }
+        // Heights must increase with level in every column (hydrostatic balance); the binary
+        // search in the vertical relies on it.
+        for (c, col) in data.chunks_exact(nlev * NF).enumerate() {
+            for k in 1..nlev {
+                if col[k * NF] <= col[(k - 1) * NF] {
+                    let t = c / n2;
+                    let i = (c % n2) / axes.nlon;
+                    let j = c % axes.nlon;
+                    return Err(format!(
+                        "geopotential height does not increase from {} hPa to {} hPa at lat {:.3}, \
+                         lon {:.3}, valid time index {t}",
+                        levels_pa[k - 1] / 100.0,
+                        levels_pa[k] / 100.0,
+                        axes.lat0_deg + i as f64 * axes.dlat_deg,
+                        wrap_lon(axes.lon0_deg + j as f64 * axes.dlon_deg)
+                    ));
+                }
+            }
+        }
+        let ln_p = levels_pa.iter().map(|p| p.ln()).collect();
+        Ok(Cube {
+            axes,
+            times_unix_s,
+            levels_pa,
+            ln_p,
+            data,
+            terrain_m,
+            albedo,
+            ground_temperature,
+        })
+    }
+
+    pub fn axes(&self) -> &CubeAxes {
+        &self.axes
+    }
+
+    pub fn times_unix_s(&self) -> &[f64] {
+        &self.times_unix_s
+    }
+
+    /// Isobaric levels, Pa, bottom to top.
+    pub fn levels_pa(&self) -> &[f64] {
+        &self.levels_pa
+    }
+
+    pub fn has_albedo(&self) -> bool {
+        self.albedo.is_some()
+    }
+
+    pub fn has_ground_temperature(&self) -> bool {
+        self.ground_temperature.is_some()
+    }
+
+    /// Memory held by the cube's arrays, bytes.
+    pub fn memory_bytes(&self) -> usize {
+        let s = |o: &Option<SurfaceSeries>| o.as_ref().map_or(0, |s| s.values.len());
+        4 * (self.data.len()
+            + self.terrain_m.len()
+            + s(&self.albedo)
+            + s(&self.ground_temperature))
+    }
+
+    /// The box and time interval the cube covers.
+    pub fn coverage(&self) -> Coverage {
+        let a = &self.axes;
+        let (lon_min, lon_max) = if a.lon_wraps {
+            (-180.0, 180.0)
+        } else {
+            let w = wrap_lon(a.lon0_deg);
+            let e = wrap_lon(a.lon0_deg + (a.nlon - 1) as f64 * a.dlon_deg);
+            // An east edge exactly on the antimeridian reads 180, not −180.
+            (w, if e < w && e == -180.0 { 180.0 } else { e })
+        };
+        Coverage {
+            lat_min_deg: a.lat0_deg,
+            lat_max_deg: a.lat0_deg + (a.nlat - 1) as f64 * a.dlat_deg,
+            lon_min_deg: lon_min,
+            lon_max_deg: lon_max,
+            time_start_unix_s: self.times_unix_s[0],
+            time_end_unix_s: self.times_unix_s[self.times_unix_s.len() - 1],
+        }
+    }
+
+    /// The value of one stored field at a grid node (time index, lat index, lon index, level,
+    /// field 0 z / 1 u / 2 v / 3 T), for tests and diagnostics.
+    pub fn node(&self, t: usize, i: usize, j: usize, k: usize, field: usize) -> Option<f32> {
+        let a = &self.axes;
+        if t >= self.times_unix_s.len() || i >= a.nlat || j >= a.nlon || k >= self.levels_pa.len()
+        {
+            return None;
+        }
+        let nlev = self.levels_pa.len();
+        self.data
+            .get((((t * a.nlat + i) * a.nlon + j) * nlev + k) * NF + field)
+            .copied()
+    }
+
+    /// Trilinear weights of the 8 columns around (t, lat, lon); `None` outside the cube.
+    #[inline]
+    fn locate(&self, t: f64, lat: f64, lon: f64) -> Option<Corners> {
+        let a = &self.axes;
+        // Latitude.
+        let y = (lat - a.lat0_deg) / a.dlat_deg;
+        let ymax = (a.nlat - 1) as f64;
+        if !(y >= -1e-9 && y <= ymax + 1e-9) {
+            return None;
+        }
+        let i = (y.max(0.0) as usize).min(a.nlat - 2);
+        let fy = (y - i as f64).clamp(0.0, 1.0);
+        // Longitude, measured eastwards from the west edge.
+        let x = (lon - a.lon0_deg).rem_euclid(360.0) / a.dlon_deg;
+        let (j0, j1, fx) = if a.lon_wraps {
+            let j = (x as usize).min(a.nlon - 1);
+            (j, (j + 1) % a.nlon, (x - j as f64).clamp(0.0, 1.0))
+        } else {
+            let xmax = (a.nlon - 1) as f64;
+            // A point a hair west of the west edge comes out near 360°: treat it as the edge.
+            let x = if x > 360.0 / a.dlon_deg - 1e-9 { 0.0 } else { x };
+            if !(x <= xmax + 1e-9) {
+                return None;
+            }
+            let j = (x as usize).min(a.nlon - 2);
+            (j, j + 1, (x - j as f64).clamp(0.0, 1.0))
+        };
+        // Time.
+        let times = &self.times_unix_s;
+        let nt = times.len();
+        if !(t >= times[0] && t <= times[nt - 1]) {
+            return None;
+        }
+        let (k0, k1, ft) = if nt == 1 {
+            (0, 0, 0.0)
+        } else {
+            let k = times.partition_point(|&x| x <= t).saturating_sub(1).min(nt - 2);
+            (k, k + 1, ((t - times[k]) / (times[k + 1] - times[k])).clamp(0.0, 1.0))
+        };
+        let col = self.levels_pa.len() * NF;
+        let cell = [
+            i * a.nlon + j0,
+            i * a.nlon + j1,
+            (i + 1) * a.nlon + j0,
+            (i + 1) * a.nlon + j1,
+        ];
+        let wh = [
+            (1.0 - fy) * (1.0 - fx),
+            (1.0 - fy) * fx,
+            fy * (1.0 - fx),
+            fy * fx,
+        ];
+        let n2 = a.nlat * a.nlon;
+        let mut base = [0usize; 8];
+        let mut w = [0.0f64; 8];
+        for c in 0..4 {
+            base[c] = (k0 * n2 + cell[c]) * col;
+            base[c + 4] = (k1 * n2 + cell[c]) * col;
+            w[c] = wh[c] * (1.0 - ft);
+            w[c + 4] = wh[c] * ft;
+        }
+        Some(Corners {
+            base,
+            w,
+            cell,
+            wh,
+            ft,
+        })
+    }
+
+    /// The weighted value of field `f` at level `k` over the 8 columns.
+    #[inline(always)]
+    fn mix(&self, c: &Corners, k: usize, f: usize) -> f64 {
+        let off = k * NF + f;
+        let d = &self.data;
+        let mut s = 0.0;
+        for n in 0..8 {
+            // Offsets come from `locate`, inside `data` by construction.
+            s += c.w[n] * f64::from(d.get(c.base[n] + off).copied().unwrap_or(f32::NAN));
+        }
+        s
+    }
+
+    /// The air at (Unix time, lat, lon, geometric altitude m MSL).
+    #[inline]
+    pub fn air_at(
+        &self,
+        t: f64,
+        lat: f64,
+        lon: f64,
+        alt_m: f64,
+    ) -> Result<CubeAir, OutOfCoverage> {
+        let c = self.locate(t, lat, lon).ok_or(OutOfCoverage)?;
+        let nlev = self.levels_pa.len();
+        let h_top = self.mix(&c, nlev - 1, 0);
+        // NaN altitude fails every comparison and ends here too.
+        if !(alt_m <= h_top) {
+            return Err(OutOfCoverage);
+        }
+        let h0 = self.mix(&c, 0, 0);
+        if alt_m < h0 {
+            if alt_m < h0 - BELOW_LOWEST_MARGIN_M {
+                return Err(OutOfCoverage);
+            }
+            // Below the lowest level: wind held, standard lapse rate, barometric formula
+            // p = p₀ (T/T₀)^(g/(R L)) (USSA 1976 eq 33a with L = −6.5 K/km).
+            let t0 = self.mix(&c, 0, 3);
+            let t = t0 + LAPSE_BELOW_K_PER_M * (h0 - alt_m);
+            let p = self.levels_pa[0] * (t / t0).powf(G0 / (R_AIR * LAPSE_BELOW_K_PER_M));
+            return Ok(CubeAir {
+                u_mps: self.mix(&c, 0, 1),
+                v_mps: self.mix(&c, 0, 2),
+                temperature_k: t,
+                pressure_pa: p,
+            });
+        }
+        // Binary search for the bracketing levels: h(lo) ≤ alt ≤ h(hi), hi = lo + 1.
+        let (mut lo, mut hi) = (0usize, nlev - 1);
+        let (mut h_lo, mut h_hi) = (h0, h_top);
+        while hi - lo > 1 {
+            let mid = (lo + hi) / 2;
+            let h = self.mix(&c, mid, 0);
+            if h <= alt_m {
+                lo = mid;
+                h_lo = h;
+            } else {
+                hi = mid;
+                h_hi = h;
+            }
+        }
+        let f = (alt_m - h_lo) / (h_hi - h_lo);
+        let lerp = |fld: usize| {
+            let a = self.mix(&c, lo, fld);
+            a + f * (self.mix(&c, hi, fld) - a)
+        };
+        let ln_p = self.ln_p[lo] + f * (self.ln_p[hi] - self.ln_p[lo]);
+        Ok(CubeAir {
+            u_mps: lerp(1),
+            v_mps: lerp(2),
+            temperature_k: lerp(3),
+            pressure_pa: ln_p.exp(),
+        })
+    }
+
+    /// Terrain height (geometric m MSL), albedo (fraction) and ground temperature (K) at
+    /// (time, lat, lon): bilinear in space; the surface fields linear in time between their own
+    /// valid times and held at the nearest one outside them (they change slowly; GFS albedo is a
+    /// 6-hour mean).
+    pub fn surface_at(
+        &self,
+        t: f64,
+        lat: f64,
+        lon: f64,
+    ) -> Result<(f64, Option<f64>, Option<f64>), OutOfCoverage> {
+        let c = self.locate(t, lat, lon).ok_or(OutOfCoverage)?;
+        let _ = c.ft;
+        let bilinear = |v: &[f32], offset: usize| -> f64 {
+            let mut s = 0.0;
+            for n in 0..4 {
+                s += c.wh[n] * f64::from(v.get(offset + c.cell[n]).copied().unwrap_or(f32::NAN));
+            }
+            s
+        };
+        let n2 = self.axes.nlat * self.axes.nlon;
+        let series = |s: &SurfaceSeries| -> f64 {
+            let times = &s.times_unix_s;
+            let nt = times.len();
+            if nt == 1 || t <= times[0] {
+                return bilinear(&s.values, 0);
+            }
+            if t >= times[nt - 1] {
+                return bilinear(&s.values, (nt - 1) * n2);
+            }
+            let k = times.partition_point(|&x| x <= t).saturating_sub(1).min(nt - 2);
+            let f = (t - times[k]) / (times[k + 1] - times[k]);
+            let a = bilinear(&s.values, k * n2);
+            a + f * (bilinear(&s.values, (k + 1) * n2) - a)
+        };
+        Ok((
+            bilinear(&self.terrain_m, 0),
+            self.albedo.as_ref().map(series),
+            self.ground_temperature.as_ref().map(series),
+        ))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A 3×3 cube, 2 times, 3 levels, with fields linear in every coordinate.
+    fn linear_cube() -> Cube {
+        let axes = CubeAxes {
+            lat0_deg: 10.0,
+            dlat_deg: 1.0,
+            nlat: 3,
+            lon0_deg: 20.0,
+            dlon_deg: 2.0,
+            nlon: 3,
+            lon_wraps: false,
+        };
+        let times = vec![0.0, 3600.0];
+        let levels = vec![100_000.0, 50_000.0, 10_000.0];
+        let mut data = Vec::new();
+        for (ti, _) in times.iter().enumerate() {
+            for i in 0..3 {
+                for j in 0..3 {
+                    for k in 0..3 {
+                        let z = 1000.0 * k as f32 * 5.0 + 10.0 * i as f32 + 100.0 * ti as f32;
+                        data.extend([z, 1.0 + j as f32 + k as f32, -(i as f32), 280.0 - k as f32 * 10.0]);
+                    }
+                }
+            }
+        }
+        Cube::new(axes, times, levels, data, vec![0.0; 9], None, None).unwrap()
+    }
+
+    #[test]
+    fn grid_nodes_return_their_values() {
+        let c = linear_cube();
+        let a = c.air_at(0.0, 11.0, 22.0, 5010.0).unwrap();
+        assert!((a.u_mps - 3.0).abs() < 1e-9);
+        assert!((a.v_mps + 1.0).abs() < 1e-9);
+        assert!((a.temperature_k - 270.0).abs() < 1e-9);
+        assert!((a.pressure_pa - 50_000.0).abs() < 1e-6);
+    }
+
+    #[test]
+    fn pressure_is_log_linear_between_levels() {
+        let c = linear_cube();
+        // Halfway between level 0 (z 10 m at lat 11) and level 1 (5010 m).
+        let a = c.air_at(0.0, 11.0, 22.0, 2510.0).unwrap();
+        assert!((a.pressure_pa - (100_000.0f64 * 50_000.0).sqrt()).abs() < 1e-6);
+        assert!((a.u_mps - 2.5).abs() < 1e-9);
+    }
+
+    #[test]
+    fn outside_is_out_of_coverage_not_clamped() {
+        let c = linear_cube();
+        assert!(c.air_at(0.0, 9.99, 22.0, 3000.0).is_err());
+        assert!(c.air_at(0.0, 11.0, 24.01, 3000.0).is_err());
+        assert!(c.air_at(3600.1, 11.0, 22.0, 3000.0).is_err());
+        assert!(c.air_at(-0.1, 11.0, 22.0, 3000.0).is_err());
+        assert!(c.air_at(0.0, 11.0, 22.0, 10_010.1).is_err());
+        assert!(c.air_at(0.0, 11.0, 22.0, f64::NAN).is_err());
+        assert!(c.air_at(0.0, 11.0, 22.0, 10.0 - 1001.0).is_err());
+        assert!(c.air_at(3600.0, 12.0, 24.0, 10_120.0).is_ok());
+    }
+
+    #[test]
+    fn below_the_lowest_level_follows_the_standard_lapse_rate() {
+        let c = linear_cube();
+        let a = c.air_at(0.0, 10.0, 20.0, -500.0).unwrap();
+        assert!((a.temperature_k - (280.0 + 3.25)).abs() < 1e-9);
+        // Barometric formula over 500 m: about 6 % more pressure.
+        assert!(a.pressure_pa > 105_000.0 && a.pressure_pa < 107_000.0, "{}", a.pressure_pa);
+        assert!((a.u_mps - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn crop_around_launch_is_the_cap_bounding_box() {
+        // 3 h at 100 m/s = 1 080 km = 9.71° of latitude.
+        let r = CropRegion::around_launch(39.0, -76.9, 1.0e9, 3.0 * 3600.0);
+        assert!((r.lat_max_deg - 39.0 - 9.7124).abs() < 1e-3, "{r:?}");
+        let dlon = ((1_080_000.0f64 / R_EARTH).sin() / 39f64.to_radians().cos()).asin().to_degrees();
+        assert!((r.lon_min_deg - (-76.9 - dlon)).abs() < 1e-9);
+        assert!(r.time_end_unix_s - r.time_start_unix_s == 3.0 * 3600.0 + 7200.0);
+        let polar = CropRegion::around_launch(85.0, 10.0, 0.0, 36_000.0);
+        assert_eq!((polar.lon_min_deg, polar.lon_max_deg), (-180.0, 180.0));
+        let dateline = CropRegion::around_launch(0.0, 179.0, 0.0, 3600.0);
+        assert!(dateline.lon_min_deg > dateline.lon_max_deg);
+    }
+}
