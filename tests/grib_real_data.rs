@@ -150,13 +150,28 @@ fn complex_and_jpeg2000_files_agree() {
     assert!(b[..a.len()].iter().any(|f| f.packing == 40));
     let info = weather_info(&[common::data_file(&dir, "pygrib_gfs_2004120912_f72_jpeg_simple_40724eeb.grb")]).unwrap();
     assert!(info.contains("5154 bytes that are not GRIB skipped at byte 2287251"), "{info}");
+    let mut differing = Vec::new();
     for (x, y) in a.iter().zip(&b) {
         assert_eq!((x.discipline, x.category, x.number, x.surface_type), (y.discipline, y.category, y.number, y.surface_type), "{}", x.place);
+        let (lx, ly) = (x.surface_value.unwrap_or(0.0), y.surface_value.unwrap_or(0.0));
+        assert!((lx - ly).abs() <= 1e-6 * lx.abs().max(1e-6) || (lx.is_nan() && ly.is_nan()), "{}", x.place);
         assert_eq!(x.values.len(), y.values.len());
-        for (p, q) in x.values.iter().zip(&y.values) {
-            assert!(p == q || (p.is_nan() && q.is_nan()) || (p - q).abs() <= 1e-5 * p.abs().max(1.0), "{}: {p} vs {q}", x.place);
+        let same = x.values.iter().zip(&y.values).all(|(p, q)| {
+            p == q || (p.is_nan() && q.is_nan()) || (p - q).abs() <= 1e-5 * p.abs().max(1.0)
+        });
+        if !same {
+            differing.push((x, y));
         }
     }
+    // One exception, in the data itself: the JPEG2000 codestream of message 1 (HGT 1000 hPa) has a
+    // 27-byte tile for 144×73 13-bit values, which can only say "constant"; every decoder returns
+    // its reference value there. All 306 other fields are identical.
+    assert_eq!(differing.len(), 1, "{:?}", differing.iter().map(|d| &d.0.place).collect::<Vec<_>>());
+    let (x, y) = differing[0];
+    assert_eq!(x.place, "message 1 field 1");
+    assert_eq!((y.category, y.number, y.surface_value), (Some(3), Some(5), Some(100_000.0)));
+    assert!(y.values.iter().all(|v| *v == -380.0));
+    assert_eq!(stats(&x.values).0, -380.0, "the complex file's minimum is that constant");
 }
 
 #[test]
