@@ -197,7 +197,9 @@ impl Cube {
             return Err("valid times must be present and strictly increasing".into());
         }
         if nlev < 2 {
-            return Err(format!("a flight needs at least 2 isobaric levels, found {nlev}"));
+            return Err(format!(
+                "a flight needs at least 2 isobaric levels, found {nlev}"
+            ));
         }
         if levels_pa.windows(2).any(|w| w[1] >= w[0]) || levels_pa.iter().any(|p| *p <= 0.0) {
             return Err("isobaric levels must be positive and strictly decreasing".into());
@@ -281,10 +283,7 @@ impl Cube {
     /// Memory held by the cube's arrays, bytes.
     pub fn memory_bytes(&self) -> usize {
         let s = |o: &Option<SurfaceSeries>| o.as_ref().map_or(0, |s| s.values.len());
-        4 * (self.data.len()
-            + self.terrain_m.len()
-            + s(&self.albedo)
-            + s(&self.ground_temperature))
+        4 * (self.data.len() + self.terrain_m.len() + s(&self.albedo) + s(&self.ground_temperature))
     }
 
     /// The box and time interval the cube covers.
@@ -312,8 +311,7 @@ impl Cube {
     /// field 0 z / 1 u / 2 v / 3 T), for tests and diagnostics.
     pub fn node(&self, t: usize, i: usize, j: usize, k: usize, field: usize) -> Option<f32> {
         let a = &self.axes;
-        if t >= self.times_unix_s.len() || i >= a.nlat || j >= a.nlon || k >= self.levels_pa.len()
-        {
+        if t >= self.times_unix_s.len() || i >= a.nlat || j >= a.nlon || k >= self.levels_pa.len() {
             return None;
         }
         let nlev = self.levels_pa.len();
@@ -342,7 +340,11 @@ impl Cube {
         } else {
             let xmax = (a.nlon - 1) as f64;
             // A point a hair west of the west edge comes out near 360°: treat it as the edge.
-            let x = if x > 360.0 / a.dlon_deg - 1e-9 { 0.0 } else { x };
+            let x = if x > 360.0 / a.dlon_deg - 1e-9 {
+                0.0
+            } else {
+                x
+            };
             if !(x <= xmax + 1e-9) {
                 return None;
             }
@@ -358,8 +360,15 @@ impl Cube {
         let (k0, k1, ft) = if nt == 1 {
             (0, 0, 0.0)
         } else {
-            let k = times.partition_point(|&x| x <= t).saturating_sub(1).min(nt - 2);
-            (k, k + 1, ((t - times[k]) / (times[k + 1] - times[k])).clamp(0.0, 1.0))
+            let k = times
+                .partition_point(|&x| x <= t)
+                .saturating_sub(1)
+                .min(nt - 2);
+            (
+                k,
+                k + 1,
+                ((t - times[k]) / (times[k + 1] - times[k])).clamp(0.0, 1.0),
+            )
         };
         let col = self.levels_pa.len() * NF;
         let cell = [
@@ -407,13 +416,7 @@ impl Cube {
 
     /// The air at (Unix time, lat, lon, geometric altitude m MSL).
     #[inline]
-    pub fn air_at(
-        &self,
-        t: f64,
-        lat: f64,
-        lon: f64,
-        alt_m: f64,
-    ) -> Result<CubeAir, OutOfCoverage> {
+    pub fn air_at(&self, t: f64, lat: f64, lon: f64, alt_m: f64) -> Result<CubeAir, OutOfCoverage> {
         let c = self.locate(t, lat, lon).ok_or(OutOfCoverage)?;
         let nlev = self.levels_pa.len();
         let h_top = self.mix(&c, nlev - 1, 0);
@@ -495,7 +498,10 @@ impl Cube {
             if t >= times[nt - 1] {
                 return bilinear(&s.values, (nt - 1) * n2);
             }
-            let k = times.partition_point(|&x| x <= t).saturating_sub(1).min(nt - 2);
+            let k = times
+                .partition_point(|&x| x <= t)
+                .saturating_sub(1)
+                .min(nt - 2);
             let f = (t - times[k]) / (times[k + 1] - times[k]);
             let a = bilinear(&s.values, k * n2);
             a + f * (bilinear(&s.values, (k + 1) * n2) - a)
@@ -531,7 +537,12 @@ mod tests {
                 for j in 0..3 {
                     for k in 0..3 {
                         let z = 1000.0 * k as f32 * 5.0 + 10.0 * i as f32 + 100.0 * ti as f32;
-                        data.extend([z, 1.0 + j as f32 + k as f32, -(i as f32), 280.0 - k as f32 * 10.0]);
+                        data.extend([
+                            z,
+                            1.0 + j as f32 + k as f32,
+                            -(i as f32),
+                            280.0 - k as f32 * 10.0,
+                        ]);
                     }
                 }
             }
@@ -577,7 +588,11 @@ mod tests {
         let a = c.air_at(0.0, 10.0, 20.0, -500.0).unwrap();
         assert!((a.temperature_k - (280.0 + 3.25)).abs() < 1e-9);
         // Barometric formula over 500 m: about 6 % more pressure.
-        assert!(a.pressure_pa > 105_000.0 && a.pressure_pa < 107_000.0, "{}", a.pressure_pa);
+        assert!(
+            a.pressure_pa > 105_000.0 && a.pressure_pa < 107_000.0,
+            "{}",
+            a.pressure_pa
+        );
         assert!((a.u_mps - 1.0).abs() < 1e-12);
     }
 
@@ -586,7 +601,9 @@ mod tests {
         // 3 h at 100 m/s = 1 080 km = 9.71° of latitude.
         let r = CropRegion::around_launch(39.0, -76.9, 1.0e9, 3.0 * 3600.0);
         assert!((r.lat_max_deg - 39.0 - 9.7124).abs() < 1e-3, "{r:?}");
-        let dlon = ((1_080_000.0f64 / R_EARTH).sin() / 39f64.to_radians().cos()).asin().to_degrees();
+        let dlon = ((1_080_000.0f64 / R_EARTH).sin() / 39f64.to_radians().cos())
+            .asin()
+            .to_degrees();
         assert!((r.lon_min_deg - (-76.9 - dlon)).abs() < 1e-9);
         assert!(r.time_end_unix_s - r.time_start_unix_s == 3.0 * 3600.0 + 7200.0);
         let polar = CropRegion::around_launch(85.0, 10.0, 0.0, 36_000.0);

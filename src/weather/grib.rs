@@ -36,7 +36,7 @@ use std::path::{Path, PathBuf};
 use chrono::{DateTime, TimeZone, Utc};
 use grib::def::grib2::GridDefinitionTemplate;
 
-use super::cube::{Cube, CubeAxes, CropRegion, SurfaceSeries, wrap_lon};
+use super::cube::{CropRegion, Cube, CubeAxes, SurfaceSeries, wrap_lon};
 use super::{AirState, ColumnGrid, Coverage, OutOfCoverage, SurfaceState, Weather, WeatherInfo};
 use crate::atmosphere::{R_AIR, geometric_from_geopotential, pressure_altitude_m};
 use crate::error::{Error, Result};
@@ -209,7 +209,11 @@ fn check_structure(path: &Path) -> Result<(Vec<MessageSpan>, Vec<String>)> {
         .map_err(|e| Error::io(path.display(), e))?
         .len();
     if len == 0 {
-        return Err(Error::input(file_name, "file", "empty file: no GRIB2 message"));
+        return Err(Error::input(
+            file_name,
+            "file",
+            "empty file: no GRIB2 message",
+        ));
     }
     let mut offset = 0u64;
     let mut n = 0usize;
@@ -243,7 +247,11 @@ fn check_structure(path: &Path) -> Result<(Vec<MessageSpan>, Vec<String>)> {
                     continue;
                 }
                 None => {
-                    if head[..got].iter().all(|b| *b == 0 || b.is_ascii_whitespace()) && len - offset <= 4096 {
+                    if head[..got]
+                        .iter()
+                        .all(|b| *b == 0 || b.is_ascii_whitespace())
+                        && len - offset <= 4096
+                    {
                         break;
                     }
                     return Err(Error::input(
@@ -255,20 +263,31 @@ fn check_structure(path: &Path) -> Result<(Vec<MessageSpan>, Vec<String>)> {
             }
         }
         if got < 16 {
-            return Err(Error::input(file_name, place, "truncated: the file ends inside the message header"));
+            return Err(Error::input(
+                file_name,
+                place,
+                "truncated: the file ends inside the message header",
+            ));
         }
         if head[7] != 2 {
             return Err(Error::input(
                 file_name,
                 place,
-                format!("GRIB edition {} (habrisk reads GRIB edition 2 only)", head[7]),
+                format!(
+                    "GRIB edition {} (habrisk reads GRIB edition 2 only)",
+                    head[7]
+                ),
             ));
         }
         let total = u64::from_be_bytes([
             head[8], head[9], head[10], head[11], head[12], head[13], head[14], head[15],
         ]);
         if total < 16 + 4 {
-            return Err(Error::input(file_name, place, format!("corrupt: message length {total}")));
+            return Err(Error::input(
+                file_name,
+                place,
+                format!("corrupt: message length {total}"),
+            ));
         }
         if offset + total > len {
             return Err(Error::input(
@@ -290,7 +309,11 @@ fn check_structure(path: &Path) -> Result<(Vec<MessageSpan>, Vec<String>)> {
             let mut sh = [0u8; 5];
             f.seek(SeekFrom::Start(pos)).map_err(io)?;
             if end - pos < 5 || read_up_to(&mut f, &mut sh).map_err(io)? < 5 {
-                return Err(Error::input(file_name, &place, "corrupt: a section header runs past the message end"));
+                return Err(Error::input(
+                    file_name,
+                    &place,
+                    "corrupt: a section header runs past the message end",
+                ));
             }
             let slen = u64::from(u32::from_be_bytes([sh[0], sh[1], sh[2], sh[3]]));
             let snum = sh[4];
@@ -298,7 +321,9 @@ fn check_structure(path: &Path) -> Result<(Vec<MessageSpan>, Vec<String>)> {
                 return Err(Error::input(
                     file_name,
                     &place,
-                    format!("corrupt: section {snum} of length {slen} at byte {pos} does not fit the message"),
+                    format!(
+                        "corrupt: section {snum} of length {slen} at byte {pos} does not fit the message"
+                    ),
                 ));
             }
             let order_ok = match snum {
@@ -327,10 +352,18 @@ fn check_structure(path: &Path) -> Result<(Vec<MessageSpan>, Vec<String>)> {
         let mut tail = [0u8; 4];
         f.seek(SeekFrom::Start(end)).map_err(io)?;
         if read_up_to(&mut f, &mut tail).map_err(io)? < 4 || &tail != b"7777" {
-            return Err(Error::input(file_name, &place, "corrupt: the message does not end with \"7777\""));
+            return Err(Error::input(
+                file_name,
+                &place,
+                "corrupt: the message does not end with \"7777\"",
+            ));
         }
         if last_num != 7 || !seen[1] || !seen[3] {
-            return Err(Error::input(file_name, &place, "corrupt: the message lacks its grid, product or data sections"));
+            return Err(Error::input(
+                file_name,
+                &place,
+                "corrupt: the message lacks its grid, product or data sections",
+            ));
         }
         spans.push(MessageSpan { offset, total });
         offset += total;
@@ -471,7 +504,9 @@ fn field_meta<R>(
         .ok_or("short product definition")?;
     let valid = if pdt == 8 {
         // End of the overall time interval (octets 35–41).
-        let b = p.get(29..36).ok_or("short statistical product definition")?;
+        let b = p
+            .get(29..36)
+            .ok_or("short statistical product definition")?;
         utc(
             i32::from(u16::from_be_bytes([b[0], b[1]])),
             u32::from(b[2]),
@@ -550,9 +585,15 @@ fn native_grid<R>(sm: &grib::SubMessage<'_, R>) -> std::result::Result<NativeGri
         f64::from(g.initial_production_domain_basic_angle) / f64::from(g.basic_angle_subdivisions)
     };
     let (ni, nj) = (g.ni as usize, g.nj as usize);
-    if ni < 2 || nj < 2 || ni.checked_mul(nj).is_none_or(|n| n != sm.grid_def().num_points() as usize)
+    if ni < 2
+        || nj < 2
+        || ni
+            .checked_mul(nj)
+            .is_none_or(|n| n != sm.grid_def().num_points() as usize)
     {
-        return Err(format!("grid of {ni}×{nj} points does not match its point count"));
+        return Err(format!(
+            "grid of {ni}×{nj} points does not match its point count"
+        ));
     }
     let lat1 = f64::from(g.first_point_lat) * unit;
     let lat2 = f64::from(g.last_point_lat) * unit;
@@ -578,7 +619,9 @@ fn native_grid<R>(sm: &grib::SubMessage<'_, R>) -> std::result::Result<NativeGri
             "first and last latitudes ({lat1}, {lat2}) disagree with the scanning mode {scan:#04x}"
         ));
     }
-    if !(-90.0 - 1e-6..=90.0 + 1e-6).contains(&lat1) || !(-90.0 - 1e-6..=90.0 + 1e-6).contains(&lat2) {
+    if !(-90.0 - 1e-6..=90.0 + 1e-6).contains(&lat1)
+        || !(-90.0 - 1e-6..=90.0 + 1e-6).contains(&lat2)
+    {
         return Err(format!("latitudes {lat1}..{lat2} outside −90..90"));
     }
     if (ni as f64 - 1.0) * dlon.abs() > 360.0 + 1e-6 {
@@ -603,21 +646,26 @@ fn scan_file(path: &Path, file: usize) -> Result<FileScan> {
     // Each message is parsed on its own: the crate sees only bytes this module has checked, and
     // an error names the message.
     for (m, span) in spans.iter().enumerate() {
-        let bytes = read_at(&mut f, (span.offset, span.total as usize)).map_err(|e| Error::io(&name, e))?;
+        let bytes =
+            read_at(&mut f, (span.offset, span.total as usize)).map_err(|e| Error::io(&name, e))?;
         let mplace = format!("message {}", m + 1);
-        let parsed = catch_unwind(AssertUnwindSafe(|| -> std::result::Result<Vec<FieldMeta>, String> {
-            let g = grib::from_bytes(&bytes).map_err(|e| format!("unreadable GRIB2 message: {e}"))?;
-            let mut out = Vec::new();
-            for ((_, s), sm) in g.iter() {
-                let place = format!("message {} field {}", m + 1, s + 1);
-                let mut meta = field_meta(file, 0, m, place.clone(), &sm).map_err(|r| format!("field {}: {r}", s + 1))?;
-                for sec in &mut meta.sections {
-                    sec.0 += span.offset;
+        let parsed = catch_unwind(AssertUnwindSafe(
+            || -> std::result::Result<Vec<FieldMeta>, String> {
+                let g = grib::from_bytes(&bytes)
+                    .map_err(|e| format!("unreadable GRIB2 message: {e}"))?;
+                let mut out = Vec::new();
+                for ((_, s), sm) in g.iter() {
+                    let place = format!("message {} field {}", m + 1, s + 1);
+                    let mut meta = field_meta(file, 0, m, place.clone(), &sm)
+                        .map_err(|r| format!("field {}: {r}", s + 1))?;
+                    for sec in &mut meta.sections {
+                        sec.0 += span.offset;
+                    }
+                    out.push(meta);
                 }
-                out.push(meta);
-            }
-            Ok(out)
-        }));
+                Ok(out)
+            },
+        ));
         match parsed {
             Ok(Ok(v)) => {
                 if v.is_empty() {
@@ -630,7 +678,10 @@ fn scan_file(path: &Path, file: usize) -> Result<FileScan> {
                 return Err(Error::input(
                     &name,
                     &mplace,
-                    format!("corrupt GRIB2 message (decoder failed: {})", panic_reason(p.as_ref())),
+                    format!(
+                        "corrupt GRIB2 message (decoder failed: {})",
+                        panic_reason(p.as_ref())
+                    ),
                 ));
             }
         }
@@ -651,9 +702,17 @@ fn scan_file(path: &Path, file: usize) -> Result<FileScan> {
 
 fn scan_all(paths: &[PathBuf]) -> Result<Vec<FileScan>> {
     if paths.is_empty() {
-        return Err(Error::input("command line", "weather", "no GRIB2 file given"));
+        return Err(Error::input(
+            "command line",
+            "weather",
+            "no GRIB2 file given",
+        ));
     }
-    paths.iter().enumerate().map(|(i, p)| scan_file(p, i)).collect()
+    paths
+        .iter()
+        .enumerate()
+        .map(|(i, p)| scan_file(p, i))
+        .collect()
 }
 
 /// Pressure key for maps: millipascal.
@@ -691,7 +750,11 @@ fn assemble(scans: &[FileScan], run: Option<DateTime<Utc>>) -> Result<Assembly> 
     let all = files_label(scans);
     let wanted = |k: &Kind| !matches!(k, Kind::Other);
     let mut runs: BTreeMap<DateTime<Utc>, Vec<usize>> = BTreeMap::new();
-    for f in scans.iter().flat_map(|s| &s.fields).filter(|f| wanted(&f.kind)) {
+    for f in scans
+        .iter()
+        .flat_map(|s| &s.fields)
+        .filter(|f| wanted(&f.kind))
+    {
         let files = runs.entry(f.run).or_default();
         if !files.contains(&f.file) {
             files.push(f.file);
@@ -836,7 +899,11 @@ fn assemble(scans: &[FileScan], run: Option<DateTime<Utc>>) -> Result<Assembly> 
             if present.is_empty() {
                 lacking.push(v);
             } else if present.len() != times.len() {
-                let missing_t = times.iter().copied().find(|t| !present.contains(t)).unwrap_or(0);
+                let missing_t = times
+                    .iter()
+                    .copied()
+                    .find(|t| !present.contains(t))
+                    .unwrap_or(0);
                 let file_of_t = iso
                     .iter()
                     .find(|(k, _)| k.0 == missing_t)
@@ -888,7 +955,11 @@ fn assemble(scans: &[FileScan], run: Option<DateTime<Utc>>) -> Result<Assembly> 
 
 fn list_runs(runs: &BTreeMap<DateTime<Utc>, Vec<usize>>) -> String {
     let r: Vec<String> = runs.keys().map(|r| r.to_rfc3339()).collect();
-    if r.is_empty() { "no run".into() } else { r.join(", ") }
+    if r.is_empty() {
+        "no run".into()
+    } else {
+        r.join(", ")
+    }
 }
 
 fn rfc3339(t: i64) -> String {
@@ -1002,28 +1073,51 @@ fn decode(scan: &FileScan, file: &mut File, sub: usize, n_points: usize) -> Resu
                 .filter(|f| f.message == meta.message && f.sub < sub && f.bitmap_indicator == 0)
                 .next_back()
                 .ok_or_else(|| {
-                    Error::input(&name, &place, "bit map 254 refers to an earlier bit map that the message does not have")
+                    Error::input(
+                        &name,
+                        &place,
+                        "bit map 254 refers to an earlier bit map that the message does not have",
+                    )
                 })?;
             read_at(file, prev.sections[1]).map_err(io)?
         }
         _ => read_at(file, meta.sections[1]).map_err(io)?,
     };
     if meta.n_points != n_points {
-        return Err(Error::input(&name, &place, "grid point count differs from the other fields"));
+        return Err(Error::input(
+            &name,
+            &place,
+            "grid point count differs from the other fields",
+        ));
     }
-    let out = catch_unwind(AssertUnwindSafe(|| -> std::result::Result<Vec<f32>, String> {
-        let dec = grib::Grib2SubmessageDecoder::new(n_points, s5, s6, s7).map_err(|e| e.to_string())?;
-        let vals: Vec<f32> = dec.dispatch().map_err(|e| e.to_string())?.collect();
-        Ok(vals)
-    }));
+    let out = catch_unwind(AssertUnwindSafe(
+        || -> std::result::Result<Vec<f32>, String> {
+            let dec = grib::Grib2SubmessageDecoder::new(n_points, s5, s6, s7)
+                .map_err(|e| e.to_string())?;
+            let vals: Vec<f32> = dec.dispatch().map_err(|e| e.to_string())?.collect();
+            Ok(vals)
+        },
+    ));
     let vals = match out {
         Ok(Ok(v)) => v,
-        Ok(Err(e)) => return Err(Error::input(&name, place, format!("cannot decode the data: {}", e.split_whitespace().collect::<Vec<_>>().join(" ")))),
+        Ok(Err(e)) => {
+            return Err(Error::input(
+                &name,
+                place,
+                format!(
+                    "cannot decode the data: {}",
+                    e.split_whitespace().collect::<Vec<_>>().join(" ")
+                ),
+            ));
+        }
         Err(p) => {
             return Err(Error::input(
                 &name,
                 place,
-                format!("corrupt packed data (decoder failed: {})", panic_reason(p.as_ref())),
+                format!(
+                    "corrupt packed data (decoder failed: {})",
+                    panic_reason(p.as_ref())
+                ),
             ));
         }
     };
@@ -1031,7 +1125,10 @@ fn decode(scan: &FileScan, file: &mut File, sub: usize, n_points: usize) -> Resu
         return Err(Error::input(
             &name,
             place,
-            format!("decoded {} values for a grid of {n_points} points", vals.len()),
+            format!(
+                "decoded {} values for a grid of {n_points} points",
+                vals.len()
+            ),
         ));
     }
     Ok(vals)
@@ -1238,7 +1335,9 @@ pub fn load_gfs(
                 } else {
                     x
                 };
-                if let Some(slot) = data.get_mut((((ti * a.nlat + i) * a.nlon + j) * nlev + k) * 4 + v as usize) {
+                if let Some(slot) =
+                    data.get_mut((((ti * a.nlat + i) * a.nlon + j) * nlev + k) * 4 + v as usize)
+                {
                     *slot = x;
                 }
             }
@@ -1257,11 +1356,17 @@ pub fn load_gfs(
     };
     let mut notes: Vec<String> = scans
         .iter()
-        .flat_map(|s| s.skipped.iter().map(move |n| format!("{}: {n}", s.path.display())))
+        .flat_map(|s| {
+            s.skipped
+                .iter()
+                .map(move |n| format!("{}: {n}", s.path.display()))
+        })
         .collect();
     let terrain = match asm.terrain {
         Some((file, sub)) => {
-            let scan = scans.get(file).ok_or_else(|| Error::Internal("file index".into()))?;
+            let scan = scans
+                .get(file)
+                .ok_or_else(|| Error::Internal("file index".into()))?;
             let t = crop2d(scan, sub, &geometric_from_geopotential)?;
             if t.iter().any(|x| !x.is_finite()) {
                 return Err(Error::input(
@@ -1277,14 +1382,20 @@ pub fn load_gfs(
             vec![0.0; n2]
         }
     };
-    let series = |m: &BTreeMap<i64, Src>, f: &dyn Fn(f64) -> f64, what: &str, notes: &mut Vec<String>| -> Result<Option<SurfaceSeries>> {
+    let series = |m: &BTreeMap<i64, Src>,
+                  f: &dyn Fn(f64) -> f64,
+                  what: &str,
+                  notes: &mut Vec<String>|
+     -> Result<Option<SurfaceSeries>> {
         if m.is_empty() {
             return Ok(None);
         }
         let mut ts = Vec::new();
         let mut values = Vec::new();
         for (t, (file, sub)) in m {
-            let scan = scans.get(*file).ok_or_else(|| Error::Internal("file index".into()))?;
+            let scan = scans
+                .get(*file)
+                .ok_or_else(|| Error::Internal("file index".into()))?;
             let v = crop2d(scan, *sub, f)?;
             if v.iter().any(|x| !x.is_finite()) {
                 notes.push(format!("{what} has missing values in the region: not used"));
@@ -1301,8 +1412,16 @@ pub fn load_gfs(
     let albedo = series(&asm.albedo, &|x| x / 100.0, "surface albedo", &mut notes)?;
     let ground = series(&asm.ground, &|x| x, "ground temperature", &mut notes)?;
     let times_f: Vec<f64> = times.iter().map(|t| *t as f64).collect();
-    let cube = Cube::new(a, times_f, asm.levels.clone(), data, terrain, albedo, ground)
-        .map_err(|e| Error::input(&all, "isobaric fields", e))?;
+    let cube = Cube::new(
+        a,
+        times_f,
+        asm.levels.clone(),
+        data,
+        terrain,
+        albedo,
+        ground,
+    )
+    .map_err(|e| Error::input(&all, "isobaric fields", e))?;
     let cov = cube.coverage();
     let description = format!(
         "GFS run {}, {}, {} isobaric levels {}–{} hPa, {} valid times {} to {}, cropped to lat {} to \
@@ -1412,8 +1531,16 @@ pub fn weather_info(paths: &[PathBuf]) -> Result<String> {
     for f in &fields {
         *runs.entry(f.run).or_default() += 1;
     }
-    let run_list: Vec<String> = runs.iter().map(|(r, n)| format!("{} ({n} fields)", r.to_rfc3339())).collect();
-    let _ = writeln!(out, "run{}: {}", if runs.len() == 1 { "" } else { "s" }, run_list.join(", "));
+    let run_list: Vec<String> = runs
+        .iter()
+        .map(|(r, n)| format!("{} ({n} fields)", r.to_rfc3339()))
+        .collect();
+    let _ = writeln!(
+        out,
+        "run{}: {}",
+        if runs.len() == 1 { "" } else { "s" },
+        run_list.join(", ")
+    );
     // Per variable: levels and valid times.
     for v in VARS {
         let mut levels: Vec<i64> = Vec::new();
@@ -1452,7 +1579,15 @@ pub fn weather_info(paths: &[PathBuf]) -> Result<String> {
         (Kind::GroundTemperature, "ground temperature"),
     ] {
         let n = fields.iter().filter(|f| f.kind == kind).count();
-        let _ = writeln!(out, "{label}: {}", if n == 0 { "absent".to_string() } else { format!("{n} field{}", if n == 1 { "" } else { "s" }) });
+        let _ = writeln!(
+            out,
+            "{label}: {}",
+            if n == 0 {
+                "absent".to_string()
+            } else {
+                format!("{n} field{}", if n == 1 { "" } else { "s" })
+            }
+        );
     }
     let other = fields.iter().filter(|f| f.kind == Kind::Other).count();
     if other > 0 {
@@ -1466,7 +1601,12 @@ pub fn weather_info(paths: &[PathBuf]) -> Result<String> {
     pdts.sort_unstable();
     pdts.dedup();
     let p: Vec<String> = pdts.iter().map(|d| format!("4.{d}")).collect();
-    let _ = writeln!(out, "packing: {}; product templates: {}", d.join(", "), p.join(", "));
+    let _ = writeln!(
+        out,
+        "packing: {}; product templates: {}",
+        d.join(", "),
+        p.join(", ")
+    );
     match assemble(&scans, None) {
         Err(e) => {
             let reason = match &e {
@@ -1482,7 +1622,10 @@ pub fn weather_info(paths: &[PathBuf]) -> Result<String> {
             let (w, e) = if g.is_global_in_lon() {
                 (-180.0, 180.0)
             } else {
-                (g.west(), wrap_lon(g.west() + (g.ni - 1) as f64 * g.dlon.abs()))
+                (
+                    g.west(),
+                    wrap_lon(g.west() + (g.ni - 1) as f64 * g.dlon.abs()),
+                )
             };
             let _ = writeln!(
                 out,
@@ -1507,7 +1650,11 @@ pub fn weather_info(paths: &[PathBuf]) -> Result<String> {
             let mut warnings = Vec::new();
             for (p, lacking) in &asm.dropped {
                 let names: Vec<&str> = lacking.iter().map(|v| v.name()).collect();
-                warnings.push(format!("{} hPa lacks {}: not used", fmt_num(p / 100.0), names.join(", ")));
+                warnings.push(format!(
+                    "{} hPa lacks {}: not used",
+                    fmt_num(p / 100.0),
+                    names.join(", ")
+                ));
             }
             if asm.times.len() < 2 {
                 warnings.push(
@@ -1572,7 +1719,13 @@ mod tests {
         // Ascending row 0 is the southern row = second in the file.
         assert_eq!(g.value_index(0, 0), 3);
         assert_eq!(g.value_index(1, 2), 2);
-        let g2 = NativeGrid { dlat: 1.0, lat_first: 9.0, dlon: -1.0, lon_first: 2.0, ..g };
+        let g2 = NativeGrid {
+            dlat: 1.0,
+            lat_first: 9.0,
+            dlon: -1.0,
+            lon_first: 2.0,
+            ..g
+        };
         assert_eq!(g2.value_index(0, 0), 2);
         assert_eq!(g2.south(), 9.0);
         assert_eq!(g2.west(), 0.0);

@@ -30,15 +30,35 @@ pub struct Parameter {
 
 impl Parameter {
     /// Temperature, K (0, 0, 0).
-    pub const TMP: Parameter = Parameter { discipline: 0, category: 0, number: 0 };
+    pub const TMP: Parameter = Parameter {
+        discipline: 0,
+        category: 0,
+        number: 0,
+    };
     /// u-component of wind, m/s (0, 2, 2).
-    pub const UGRD: Parameter = Parameter { discipline: 0, category: 2, number: 2 };
+    pub const UGRD: Parameter = Parameter {
+        discipline: 0,
+        category: 2,
+        number: 2,
+    };
     /// v-component of wind, m/s (0, 2, 3).
-    pub const VGRD: Parameter = Parameter { discipline: 0, category: 2, number: 3 };
+    pub const VGRD: Parameter = Parameter {
+        discipline: 0,
+        category: 2,
+        number: 3,
+    };
     /// Geopotential height, gpm (0, 3, 5).
-    pub const HGT: Parameter = Parameter { discipline: 0, category: 3, number: 5 };
+    pub const HGT: Parameter = Parameter {
+        discipline: 0,
+        category: 3,
+        number: 5,
+    };
     /// Albedo, % (0, 19, 1).
-    pub const ALBEDO: Parameter = Parameter { discipline: 0, category: 19, number: 1 };
+    pub const ALBEDO: Parameter = Parameter {
+        discipline: 0,
+        category: 19,
+        number: 1,
+    };
 }
 
 /// The vertical place of a field.
@@ -82,7 +102,10 @@ impl GridSpec {
 
     /// Values of a function of (lat, lon) at every point in file order.
     pub fn sample(&self, f: impl Fn(f64, f64) -> f64) -> Vec<f64> {
-        self.points().into_iter().map(|(la, lo)| f(la, lo)).collect()
+        self.points()
+            .into_iter()
+            .map(|(la, lo)| f(la, lo))
+            .collect()
     }
 }
 
@@ -159,7 +182,12 @@ impl Grib2Writer {
 
     /// Append one message holding `fields` (all of one discipline) on `grid` for the run
     /// (reference time) `run`.
-    pub fn add_message(&mut self, run: DateTime<Utc>, grid: &GridSpec, fields: &[Field]) -> Result<()> {
+    pub fn add_message(
+        &mut self,
+        run: DateTime<Utc>,
+        grid: &GridSpec,
+        fields: &[Field],
+    ) -> Result<()> {
         let first = fields
             .first()
             .ok_or_else(|| Error::Internal("a GRIB2 message needs at least one field".into()))?;
@@ -176,7 +204,13 @@ impl Grib2Writer {
         let year = u16::try_from(run.year())
             .map_err(|_| Error::Internal(format!("run year {} out of range", run.year())))?;
         body.extend_from_slice(&year.to_be_bytes());
-        for x in [run.month(), run.day(), run.hour(), run.minute(), run.second()] {
+        for x in [
+            run.month(),
+            run.day(),
+            run.hour(),
+            run.minute(),
+            run.second(),
+        ] {
             body.push(x as u8);
         }
         body.extend_from_slice(&[0, 1]);
@@ -218,7 +252,9 @@ impl Grib2Writer {
         body.push(scan);
         for field in fields {
             if field.parameter.discipline != discipline {
-                return Err(Error::Internal("fields of one message share a discipline".into()));
+                return Err(Error::Internal(
+                    "fields of one message share a discipline".into(),
+                ));
             }
             if field.values.len() != n_points {
                 return Err(Error::Internal(format!(
@@ -342,8 +378,8 @@ impl Grib2Writer {
 pub const GFS_LEVELS_PA: [f64; 31] = [
     100_000.0, 97_500.0, 95_000.0, 92_500.0, 90_000.0, 85_000.0, 80_000.0, 75_000.0, 70_000.0,
     65_000.0, 60_000.0, 55_000.0, 50_000.0, 45_000.0, 40_000.0, 35_000.0, 30_000.0, 25_000.0,
-    20_000.0, 15_000.0, 10_000.0, 7_000.0, 5_000.0, 3_000.0, 2_000.0, 1_000.0, 700.0, 500.0,
-    300.0, 200.0, 100.0,
+    20_000.0, 15_000.0, 10_000.0, 7_000.0, 5_000.0, 3_000.0, 2_000.0, 1_000.0, 700.0, 500.0, 300.0,
+    200.0, 100.0,
 ];
 
 /// A whole run of analytic fields in memory: at every forecast hour and level, HGT, TMP, UGRD and
@@ -450,7 +486,12 @@ mod tests {
             forecast_hours: 3,
             values: vec![250.0, 251.0, 252.0, 253.0, 254.0, 255.0],
         };
-        w.add_message(DateTime::from_timestamp(1_700_000_000, 0).unwrap(), &grid, &[f.clone(), f]).unwrap();
+        w.add_message(
+            DateTime::from_timestamp(1_700_000_000, 0).unwrap(),
+            &grid,
+            &[f.clone(), f],
+        )
+        .unwrap();
         let b = w.bytes();
         assert_eq!(&b[..4], b"GRIB");
         let total = u64::from_be_bytes(b[8..16].try_into().unwrap()) as usize;
