@@ -89,8 +89,8 @@ struct Zone {
     id: &'static str,
     name: &'static str,
     kind: &'static str,
-    lower: Option<serde_json::Value>,
-    upper: Option<serde_json::Value>,
+    lower: serde_json::Value,
+    upper: serde_json::Value,
     threshold: f64,
     source: String,
     notes: Option<String>,
@@ -145,12 +145,8 @@ fn write_collection(path: &Path, zones: &[Zone]) -> Res<()> {
             ("name", serde_json::json!(z.name)),
             ("kind", serde_json::json!(z.kind)),
         ];
-        if let Some(l) = &z.lower {
-            props.push(("lower", l.clone()));
-        }
-        if let Some(u) = &z.upper {
-            props.push(("upper", u.clone()));
-        }
+        props.push(("lower", z.lower.clone()));
+        props.push(("upper", z.upper.clone()));
         props.push(("threshold", serde_json::json!(z.threshold)));
         if let Geom::Circle { radius_m, .. } = z.geom {
             props.push(("radius_m", serde_json::json!(radius_m)));
@@ -323,8 +319,8 @@ fn sfra(dir: &Path) -> Res<Zone> {
         id: "dc-sfra",
         name: "Washington DC Special Flight Rules Area (SFRA)",
         kind: "restricted_airspace",
-        lower: Some(surface()),
-        upper: Some(limit(180.0, "FL", "STD", Some(false))),
+        lower: surface(),
+        upper: limit(180.0, "FL", "STD", Some(false)),
         threshold: 0.01,
         source: format!(
             "FAA FDC NOTAM {} (issued {} UTC, permanent) and 14 CFR 93.335: the area within \
@@ -361,8 +357,8 @@ fn frz(dir: &Path) -> Res<Zone> {
         id: "dc-frz",
         name: "Washington DC Flight Restricted Zone (FRZ)",
         kind: "restricted_airspace",
-        lower: Some(surface()),
-        upper: Some(limit(180.0, "FL", "STD", Some(false))),
+        lower: surface(),
+        upper: limit(180.0, "FL", "STD", Some(false)),
         threshold: 0.001,
         source: format!(
             "FAA FDC NOTAM {} (issued {} UTC, permanent) and 14 CFR 93.335: the DC FRZ \
@@ -407,13 +403,13 @@ fn prohibited_areas() -> Vec<Zone> {
         let (lon, lat) = lon_lat(c);
         Geom::Circle { lon, lat, radius_m }
     };
-    let p56_upper = || Some(limit(18000.0, "ft", "MSL", None));
+    let p56_upper = || limit(18000.0, "ft", "MSL", None);
     vec![
         Zone {
             id: "p-56a",
             name: "P-56A District of Columbia (White House, National Mall, Capitol)",
             kind: "restricted_airspace",
-            lower: Some(surface()),
+            lower: surface(),
             upper: p56_upper(),
             threshold: 0.001,
             source: format!(
@@ -428,7 +424,7 @@ fn prohibited_areas() -> Vec<Zone> {
             id: "p-56b",
             name: "P-56B District of Columbia (U.S. Naval Observatory)",
             kind: "restricted_airspace",
-            lower: Some(surface()),
+            lower: surface(),
             upper: p56_upper(),
             threshold: 0.001,
             source: format!(
@@ -442,8 +438,8 @@ fn prohibited_areas() -> Vec<Zone> {
             id: "p-40",
             name: "P-40 Thurmont, MD (Camp David)",
             kind: "restricted_airspace",
-            lower: Some(surface()),
-            upper: Some(limit(5000.0, "ft", "MSL", Some(false))),
+            lower: surface(),
+            upper: limit(5000.0, "ft", "MSL", Some(false)),
             threshold: 0.001,
             source: format!(
                 "{sua}: P-40, within a 3 NM radius of lat 39°38'53\"N long 77°28'00\"W; surface \
@@ -460,8 +456,8 @@ fn prohibited_areas() -> Vec<Zone> {
             id: "p-73",
             name: "P-73 Mount Vernon, VA",
             kind: "restricted_airspace",
-            lower: Some(surface()),
-            upper: Some(limit(1500.0, "ft", "MSL", Some(false))),
+            lower: surface(),
+            upper: limit(1500.0, "ft", "MSL", Some(false)),
             threshold: 0.001,
             source: format!(
                 "{sua}: P-73, within a 0.5 statute mile radius of lat 38°42'28\"N long \
@@ -541,8 +537,8 @@ fn no_landing() -> Vec<Zone> {
             id: "chesapeake-bay",
             name: "Chesapeake Bay (open water, Bay Bridge to the bay mouth)",
             kind: "no_landing",
-            lower: Some(surface()),
-            upper: Some(unlimited()),
+            lower: surface(),
+            upper: unlimited(),
             threshold: 0.05,
             source: format!(
                 "Traced through published positions of Chesapeake Bay lighthouses and capes (USCG \
@@ -560,8 +556,8 @@ fn no_landing() -> Vec<Zone> {
             id: "dc-urban-core",
             name: "Washington DC urban core (the original ten-mile square)",
             kind: "no_landing",
-            lower: Some(surface()),
-            upper: Some(unlimited()),
+            lower: surface(),
+            upper: unlimited(),
             threshold: 0.01,
             source: format!(
                 "The four corner boundary stones of the District of Columbia's original ten-mile \
