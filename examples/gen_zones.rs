@@ -158,7 +158,11 @@ fn write_collection(path: &Path, zones: &[Zone]) -> Res<()> {
         s.push_str("    {\n      \"type\": \"Feature\",\n      \"properties\": {\n");
         for (k, (key, val)) in props.iter().enumerate() {
             let comma = if k + 1 < props.len() { "," } else { "" };
-            writeln!(s, "        \"{key}\": {}{comma}", serde_json::to_string(val)?)?;
+            writeln!(
+                s,
+                "        \"{key}\": {}{comma}",
+                serde_json::to_string(val)?
+            )?;
         }
         s.push_str("      },\n");
         match &z.geom {
@@ -215,8 +219,7 @@ fn read_notam(path: &Path) -> Res<Notam> {
         match reader.read_event()? {
             Event::Start(e) => {
                 let name = String::from_utf8(e.local_name().as_ref().to_vec())?;
-                if name == "Avx" && avx_depth.is_none() && stack.iter().any(|t| t == "aseShapes")
-                {
+                if name == "Avx" && avx_depth.is_none() && stack.iter().any(|t| t == "aseShapes") {
                     avx_depth = Some(stack.len());
                     vertices.push(BTreeMap::new());
                 }
@@ -311,7 +314,11 @@ fn sfra(dir: &Path) -> Res<Zone> {
     if v.get("codeType").map(String::as_str) != Some("CIR")
         || v.get("uomRadiusArc").map(String::as_str) != Some("NM")
     {
-        return Err(format!("{}: the SFRA shape is no longer a circle in NM", path.display()).into());
+        return Err(format!(
+            "{}: the SFRA shape is no longer a circle in NM",
+            path.display()
+        )
+        .into());
     }
     let (lon, lat) = vertex_lon_lat(v)?;
     let radius_nm: f64 = v.get("valRadiusArc").ok_or("no valRadiusArc")?.parse()?;
@@ -476,62 +483,138 @@ fn prohibited_areas() -> Vec<Zone> {
 /// Each point: (name, position). Lighthouse positions from the USCG Light List / NRHP records;
 /// "off" points are the author's choice about 1 km off the named shore.
 const BAY: [(&str, Dms); 38] = [
-    ("Cape Henry Light (old tower)", (dms(36, 55, 32.0), dms(-76, 0, 29.0))),
-    ("Fisherman Island, Cape Charles", (dms(37, 5, 30.0), dms(-75, 58, 30.0))),
+    (
+        "Cape Henry Light (old tower)",
+        (dms(36, 55, 32.0), dms(-76, 0, 29.0)),
+    ),
+    (
+        "Fisherman Island, Cape Charles",
+        (dms(37, 5, 30.0), dms(-75, 58, 30.0)),
+    ),
     ("off Kiptopeke", (dms(37, 10, 0.0), dms(-76, 1, 30.0))),
-    ("off Cape Charles (town)", (dms(37, 16, 0.0), dms(-76, 2, 30.0))),
+    (
+        "off Cape Charles (town)",
+        (dms(37, 16, 0.0), dms(-76, 2, 30.0)),
+    ),
     ("off Hungars Creek", (dms(37, 24, 0.0), dms(-76, 1, 0.0))),
-    ("off Occohannock Creek", (dms(37, 33, 0.0), dms(-75, 59, 30.0))),
-    ("off Tangier Island, south", (dms(37, 45, 0.0), dms(-76, 0, 30.0))),
-    ("off Tangier Island, west", (dms(37, 50, 0.0), dms(-76, 2, 30.0))),
-    ("off Smith Island, west", (dms(37, 59, 0.0), dms(-76, 4, 30.0))),
-    ("Holland Island Bar Light", (dms(38, 4, 7.0), dms(-76, 5, 45.0))),
-    ("off Bloodsworth Island, west", (dms(38, 10, 0.0), dms(-76, 8, 0.0))),
-    ("Hooper Island Light", (dms(38, 15, 22.0), dms(-76, 14, 59.0))),
-    ("off Taylors Island, west", (dms(38, 28, 0.0), dms(-76, 20, 0.0))),
-    ("Sharps Island Light", (dms(38, 38, 20.0), dms(-76, 22, 33.0))),
-    ("off Poplar Island, west", (dms(38, 46, 0.0), dms(-76, 24, 0.0))),
-    ("Bloody Point Bar Light", (dms(38, 50, 2.0), dms(-76, 23, 30.0))),
-    ("off Kent Island, Matapeake", (dms(38, 57, 0.0), dms(-76, 22, 0.0))),
-    ("Bay Bridge, off Kent Island end", (dms(38, 59, 0.0), dms(-76, 21, 0.0))),
-    ("Sandy Point Shoal Light", (dms(39, 0, 57.0), dms(-76, 23, 5.0))),
-    ("Thomas Point Shoal Light", (dms(38, 53, 56.0), dms(-76, 26, 9.0))),
-    ("off Chesapeake Beach", (dms(38, 41, 0.0), dms(-76, 31, 0.0))),
+    (
+        "off Occohannock Creek",
+        (dms(37, 33, 0.0), dms(-75, 59, 30.0)),
+    ),
+    (
+        "off Tangier Island, south",
+        (dms(37, 45, 0.0), dms(-76, 0, 30.0)),
+    ),
+    (
+        "off Tangier Island, west",
+        (dms(37, 50, 0.0), dms(-76, 2, 30.0)),
+    ),
+    (
+        "off Smith Island, west",
+        (dms(37, 59, 0.0), dms(-76, 4, 30.0)),
+    ),
+    (
+        "Holland Island Bar Light",
+        (dms(38, 4, 7.0), dms(-76, 5, 45.0)),
+    ),
+    (
+        "off Bloodsworth Island, west",
+        (dms(38, 10, 0.0), dms(-76, 8, 0.0)),
+    ),
+    (
+        "Hooper Island Light",
+        (dms(38, 15, 22.0), dms(-76, 14, 59.0)),
+    ),
+    (
+        "off Taylors Island, west",
+        (dms(38, 28, 0.0), dms(-76, 20, 0.0)),
+    ),
+    (
+        "Sharps Island Light",
+        (dms(38, 38, 20.0), dms(-76, 22, 33.0)),
+    ),
+    (
+        "off Poplar Island, west",
+        (dms(38, 46, 0.0), dms(-76, 24, 0.0)),
+    ),
+    (
+        "Bloody Point Bar Light",
+        (dms(38, 50, 2.0), dms(-76, 23, 30.0)),
+    ),
+    (
+        "off Kent Island, Matapeake",
+        (dms(38, 57, 0.0), dms(-76, 22, 0.0)),
+    ),
+    (
+        "Bay Bridge, off Kent Island end",
+        (dms(38, 59, 0.0), dms(-76, 21, 0.0)),
+    ),
+    (
+        "Sandy Point Shoal Light",
+        (dms(39, 0, 57.0), dms(-76, 23, 5.0)),
+    ),
+    (
+        "Thomas Point Shoal Light",
+        (dms(38, 53, 56.0), dms(-76, 26, 9.0)),
+    ),
+    (
+        "off Chesapeake Beach",
+        (dms(38, 41, 0.0), dms(-76, 31, 0.0)),
+    ),
     ("off Calvert Cliffs", (dms(38, 30, 0.0), dms(-76, 28, 0.0))),
-    ("off Cove Point Light", (dms(38, 23, 11.0), dms(-76, 22, 0.0))),
-    ("Point No Point Light", (dms(38, 7, 41.0), dms(-76, 17, 25.0))),
+    (
+        "off Cove Point Light",
+        (dms(38, 23, 11.0), dms(-76, 22, 0.0)),
+    ),
+    (
+        "Point No Point Light",
+        (dms(38, 7, 41.0), dms(-76, 17, 25.0)),
+    ),
     ("off Point Lookout", (dms(38, 2, 19.0), dms(-76, 18, 30.0))),
     ("Smith Point Light", (dms(37, 52, 48.0), dms(-76, 11, 1.0))),
     ("off Fleeton Point", (dms(37, 48, 30.0), dms(-76, 15, 0.0))),
-    ("off Windmill Point", (dms(37, 36, 30.0), dms(-76, 15, 30.0))),
-    ("off Stingray Point", (dms(37, 33, 30.0), dms(-76, 16, 30.0))),
+    (
+        "off Windmill Point",
+        (dms(37, 36, 30.0), dms(-76, 15, 30.0)),
+    ),
+    (
+        "off Stingray Point",
+        (dms(37, 33, 30.0), dms(-76, 16, 30.0)),
+    ),
     ("off Gwynn Island", (dms(37, 29, 30.0), dms(-76, 15, 30.0))),
-    ("off New Point Comfort Light", (dms(37, 18, 0.0), dms(-76, 15, 30.0))),
+    (
+        "off New Point Comfort Light",
+        (dms(37, 18, 0.0), dms(-76, 15, 30.0)),
+    ),
     ("off York Spit", (dms(37, 12, 30.0), dms(-76, 15, 30.0))),
     ("off Plum Tree Island", (dms(37, 8, 0.0), dms(-76, 17, 0.0))),
     ("off Back River", (dms(37, 5, 0.0), dms(-76, 15, 30.0))),
     ("off Buckroe Beach", (dms(37, 2, 30.0), dms(-76, 16, 30.0))),
-    ("Thimble Shoal Light", (dms(37, 0, 52.0), dms(-76, 14, 23.0))),
+    (
+        "Thimble Shoal Light",
+        (dms(37, 0, 52.0), dms(-76, 14, 23.0)),
+    ),
     ("off Ocean View", (dms(36, 58, 0.0), dms(-76, 14, 0.0))),
-    ("off Lynnhaven Inlet", (dms(36, 55, 30.0), dms(-76, 5, 30.0))),
+    (
+        "off Lynnhaven Inlet",
+        (dms(36, 55, 30.0), dms(-76, 5, 30.0)),
+    ),
 ];
 
 /// The corner boundary stones of the original ten-mile square of the District of Columbia
 /// (Ellicott and Banneker survey, 1791-92; NRHP "Boundary Stones of the District of Columbia").
 const DC_CORNERS: [(&str, Dms); 4] = [
-    ("South cornerstone, Jones Point", (dms(38, 47, 25.0), dms(-77, 2, 26.0))),
+    (
+        "South cornerstone, Jones Point",
+        (dms(38, 47, 25.0), dms(-77, 2, 26.0)),
+    ),
     ("East cornerstone", (dms(38, 53, 34.0), dms(-76, 54, 34.0))),
     ("North cornerstone", (dms(38, 59, 44.0), dms(-77, 2, 28.0))),
     ("West cornerstone", (dms(38, 53, 36.0), dms(-77, 10, 20.0))),
 ];
 
 fn no_landing() -> Vec<Zone> {
-    let names = |pts: &[(&str, Dms)]| {
-        pts.iter()
-            .map(|(n, _)| *n)
-            .collect::<Vec<_>>()
-            .join("; ")
-    };
+    let names = |pts: &[(&str, Dms)]| pts.iter().map(|(n, _)| *n).collect::<Vec<_>>().join("; ");
     vec![
         Zone {
             id: "chesapeake-bay",
@@ -579,7 +662,9 @@ fn main() -> Res<()> {
             .map(PathBuf::from)
             .ok_or("give the shared data folder or set HABRISK_SHARED_DATA")?,
     };
-    let out = args.next().map_or_else(|| PathBuf::from("zones"), PathBuf::from);
+    let out = args
+        .next()
+        .map_or_else(|| PathBuf::from("zones"), PathBuf::from);
     std::fs::create_dir_all(&out)?;
     let mut airspace = vec![sfra(&data)?, frz(&data)?];
     airspace.extend(prohibited_areas());

@@ -46,7 +46,11 @@ fn check_limit(z: &ShippedZone, key: &str) {
         other => panic!("{}: {key} ref {other:?}", z.id),
     }
     if let Some(inc) = lim.get("inclusive") {
-        assert!(inc.is_boolean(), "{}: {key}.inclusive must be a boolean", z.id);
+        assert!(
+            inc.is_boolean(),
+            "{}: {key}.inclusive must be a boolean",
+            z.id
+        );
     }
     for k in lim.keys() {
         assert!(
@@ -77,7 +81,11 @@ fn check_ring(z: &ShippedZone, ring: &[geojson::Position]) {
 #[test]
 fn every_shipped_zone_has_the_schema_properties() {
     let zones = shipped_zones();
-    assert!(zones.len() >= 8, "expected the 8 DC zones, found {}", zones.len());
+    assert!(
+        zones.len() >= 8,
+        "expected the 8 DC zones, found {}",
+        zones.len()
+    );
     let mut ids = BTreeSet::new();
     for z in &zones {
         assert!(ids.insert(z.id.clone()), "duplicate id {}", z.id);
@@ -94,8 +102,10 @@ fn every_shipped_zone_has_the_schema_properties() {
         assert!(t > 0.0 && t < 1.0, "{}: threshold {t} not in (0, 1)", z.id);
         let source = z.str_prop("source");
         assert!(
-            source.len() > 40 && (source.contains("FAA") || source.contains("published")
-                || source.contains("NRHP")),
+            source.len() > 40
+                && (source.contains("FAA")
+                    || source.contains("published")
+                    || source.contains("NRHP")),
             "{}: source does not cite a publication: {source}",
             z.id
         );
@@ -110,7 +120,12 @@ fn every_shipped_zone_has_the_schema_properties() {
                     check_ring(z, ring);
                 }
                 let poly = z.single_footprint();
-                assert!(poly.is_valid(), "{}: invalid polygon: {:?}", z.id, poly.validation_errors());
+                assert!(
+                    poly.is_valid(),
+                    "{}: invalid polygon: {:?}",
+                    z.id,
+                    poly.validation_errors()
+                );
                 // RFC 7946 §3.1.6: exterior rings counter-clockwise.
                 assert!(
                     geo::Area::signed_area(&poly) > 0.0,
@@ -172,7 +187,10 @@ fn sfra_is_30_nm_about_the_dca_vor_dme() {
     // 38°51'34"N 77°02'11"W (FDC NOTAM 4/9433).
     let lat = 38.0 + 51.0 / 60.0 + 34.0 / 3600.0;
     let lon = -(77.0 + 2.0 / 60.0 + 11.0 / 3600.0);
-    assert!((c[1] - lat).abs() < 1e-6 && (c[0] - lon).abs() < 1e-6, "centre {c:?}");
+    assert!(
+        (c[1] - lat).abs() < 1e-6 && (c[0] - lon).abs() < 1e-6,
+        "centre {c:?}"
+    );
     assert_eq!(z.f64_prop("radius_m"), 30.0 * NM_M);
 }
 
@@ -184,20 +202,27 @@ fn prohibited_areas_have_their_published_centres_radii_and_ceilings() {
         ("p-40", (39, 38, 53), (77, 28, 0), 3.0 * NM_M, 5000.0, false),
         ("p-73", (38, 42, 28), (77, 5, 10), 0.5 * SM_M, 1500.0, false),
     ];
-    let dms = |(d, m, s): (i32, i32, i32)| f64::from(d) + f64::from(m) / 60.0 + f64::from(s) / 3600.0;
+    let dms =
+        |(d, m, s): (i32, i32, i32)| f64::from(d) + f64::from(m) / 60.0 + f64::from(s) / 3600.0;
     for (id, la, lo, r, ceiling, inclusive) in circles {
         let z = zone(id);
         let geojson::GeometryValue::Point { coordinates: c } = &z.geometry.value else {
             panic!("{id} is a circle");
         };
-        assert!((c[1] - dms(la)).abs() < 1e-6 && (c[0] + dms(lo)).abs() < 1e-6, "{id}");
+        assert!(
+            (c[1] - dms(la)).abs() < 1e-6 && (c[0] + dms(lo)).abs() < 1e-6,
+            "{id}"
+        );
         assert!((z.f64_prop("radius_m") - r).abs() < 1e-6, "{id}");
         let upper = z.properties["upper"].as_object().expect("upper");
         assert_eq!(upper["value"].as_f64(), Some(ceiling), "{id}");
         assert_eq!(upper["uom"], "ft");
         assert_eq!(upper["ref"], "MSL");
         assert_eq!(
-            upper.get("inclusive").and_then(|v| v.as_bool()).unwrap_or(true),
+            upper
+                .get("inclusive")
+                .and_then(|v| v.as_bool())
+                .unwrap_or(true),
             inclusive,
             "{id}"
         );
@@ -227,7 +252,10 @@ fn p56a_covers_the_white_house_the_mall_and_the_capitol() {
 
 #[test]
 fn frz_and_the_prohibited_areas_near_dc_lie_inside_the_sfra() {
-    let centre = Point::new(-(77.0 + 2.0 / 60.0 + 11.0 / 3600.0), 38.0 + 51.0 / 60.0 + 34.0 / 3600.0);
+    let centre = Point::new(
+        -(77.0 + 2.0 / 60.0 + 11.0 / 3600.0),
+        38.0 + 51.0 / 60.0 + 34.0 / 3600.0,
+    );
     for id in ["dc-frz", "p-56a", "p-56b", "p-73"] {
         let fp = zone(id).footprint();
         for c in fp.0.iter().flat_map(|p| p.exterior().coords()) {
@@ -266,13 +294,19 @@ fn no_landing_zones_hold_the_bay_and_the_district() {
         ("Norfolk", -76.285, 36.851),
         ("Crisfield", -75.853, 37.983),
     ] {
-        assert!(!ring_contains(&ring, lon, lat), "{name} is inside the bay zone");
+        assert!(
+            !ring_contains(&ring, lon, lat),
+            "{name} is inside the bay zone"
+        );
     }
     let core = zone("dc-urban-core");
     assert_eq!(core.str_prop("kind"), "no_landing");
     let poly = core.single_footprint();
     assert!(poly.contains(&Point::new(-77.03, 38.90)), "downtown DC");
-    assert!(poly.contains(&Point::new(-77.056_3, 38.871_0)), "the Pentagon (Arlington)");
+    assert!(
+        poly.contains(&Point::new(-77.056_3, 38.871_0)),
+        "the Pentagon (Arlington)"
+    );
     assert!(!poly.contains(&Point::new(-76.89, 38.99)), "Greenbelt, MD");
     // The ten-mile square: its sides are 10 statute miles within 0.5 %.
     let c = poly.exterior().0.clone();

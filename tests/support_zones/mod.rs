@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 
 use geo::{
     Closest, ClosestPoint, Coord, Densify, Destination, Distance, Euclidean, Geodesic,
-    GeodesicArea, LineString, MultiPolygon, Point, Polygon,
+    GeodesicArea, LineString, MultiPolygon, Orient, Point, Polygon, orient::Direction,
 };
 
 /// WGS-84 semi-major axis, m, and first eccentricity squared (NIMA TR8350.2 table 3.1).
@@ -95,7 +95,9 @@ pub fn shipped_zones() -> Vec<ShippedZone> {
                 .and_then(|v| v.as_str())
                 .unwrap_or_else(|| panic!("{file}: a feature has no string id"))
                 .to_string();
-            let geometry = feat.geometry.unwrap_or_else(|| panic!("{file} {id}: no geometry"));
+            let geometry = feat
+                .geometry
+                .unwrap_or_else(|| panic!("{file} {id}: no geometry"));
             out.push(ShippedZone {
                 file: file.clone(),
                 id,
@@ -129,9 +131,11 @@ pub fn geodesic_circle(lon: f64, lat: f64, radius_m: f64, n: usize) -> Polygon<f
     Polygon::new(LineString(ring), vec![])
 }
 
-/// Geodesic (WGS-84) area of a footprint, m².
+/// Geodesic (WGS-84) area of a footprint, m². The rings are first wound the Simple Features way
+/// (exterior counter-clockwise), which geo's Karney area assumes: a clockwise exterior would
+/// measure the rest of the earth.
 pub fn area_m2(mp: &MultiPolygon<f64>) -> f64 {
-    mp.geodesic_area_unsigned()
+    mp.orient(Direction::Default).geodesic_area_unsigned()
 }
 
 /// A local plane about latitude `lat0_deg`: x east, y north, metres, with the WGS-84 prime-vertical
