@@ -293,6 +293,18 @@ fn no_landing_zones_hold_the_bay_and_the_district() {
         ("Cape Charles", -76.016, 37.264),
         ("Norfolk", -76.285, 36.851),
         ("Crisfield", -75.853, 37.983),
+        // Islands and points that bound the open bay.
+        ("Stevensville, Kent Island", -76.317, 38.981),
+        ("Romancoke, Kent Island", -76.329, 38.874),
+        ("St. Michaels", -76.224, 38.785),
+        ("Tilghman Island", -76.335, 38.710),
+        ("Calvert Cliffs nuclear plant", -76.442, 38.435),
+        ("Chesapeake Beach", -76.534, 38.686),
+        ("Ewell, Smith Island", -76.032, 37.995),
+        ("Tangier (town)", -75.993, 37.826),
+        ("Reedville", -76.275, 37.845),
+        ("Deltaville", -76.335, 37.555),
+        ("Hampton", -76.345, 37.030),
     ] {
         assert!(
             !ring_contains(&ring, lon, lat),
