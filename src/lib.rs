@@ -6,7 +6,9 @@
 //! [`report`].
 #![forbid(unsafe_code)]
 
+pub mod assess;
 pub mod atmosphere;
+pub mod commands;
 pub mod ensemble;
 pub mod error;
 pub mod flight;
