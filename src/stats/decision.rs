@@ -257,8 +257,7 @@ pub fn members_to_decide(
         if p_go < threshold {
             Ok(upper_continuous(p_go * at, at, alpha_per_test)? <= threshold)
         } else if p_hat > threshold {
-            let k_at = p_hat * at;
-            Ok(k_at >= at || lower_continuous(k_at, at, alpha_per_test)? > threshold)
+            Ok(lower_continuous((p_hat * at).min(at), at, alpha_per_test)? > threshold)
         } else {
             Ok(false)
         }
