@@ -426,6 +426,12 @@ fn members_to_decide_for_zero_hits_solves_the_rule_of_three() {
         members_to_decide(0, 0, 5000, 0.001, 0.05).unwrap(),
         Some(5000)
     );
+    // Every member had the event: the lower bound α^(1/N′) exceeds 0.9 from
+    // N′ > ln 0.05 / ln 0.9 = 28.4.
+    let n = members_to_decide(10, 0, 10, 0.9, 0.05).unwrap().unwrap();
+    assert!((29..=30).contains(&n), "{n}");
+    // Unknowns that straddle the threshold: 0.004 ≤ 0.005 ≤ 0.004 + 0.002.
+    assert_eq!(members_to_decide(4, 2, 1000, 0.005, 0.05).unwrap(), None);
 }
 
 #[test]
