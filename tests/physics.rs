@@ -80,7 +80,8 @@ fn unix(text: &str) -> f64 {
 ///   w = √(2 g · 1.241836 / (1.225 · 0.25 · 2.810493)) = 5.31959 m/s.
 #[test]
 fn sea_level_ascent_rate_matches_a_hand_calculation() {
-    let b = balloon("type = \"k1500\"\ngas_mass = 0.6\ndrag = 0.25", 1.0, false).expect("valid plan");
+    let b =
+        balloon("type = \"k1500\"\ngas_mass = 0.6\ndrag = 0.25", 1.0, false).expect("valid plan");
     let ascent = b.ascent(&b.nominal_draw());
     let at = conditions(0.0, 0.0);
     let s = state(0.0, at.air.temperature_k, at.air.temperature_k);
@@ -101,17 +102,31 @@ fn a_1500_g_balloon_with_2_kg_neck_lift_rises_at_about_5_m_s() {
     let cusf = balloon("type = \"k1500\"\nneck_lift = 2.0\ndrag = 0.25", 1.0, false).expect("plan");
     assert!((cusf.gas_mass_kg() - 0.561_222).abs() < 1e-6);
     assert!((cusf.free_lift_kg - 1.0).abs() < 1e-9);
-    let w_cusf = cusf.ascent(&cusf.nominal_draw()).rates(&s, &at).vertical_speed_mps;
+    let w_cusf = cusf
+        .ascent(&cusf.nominal_draw())
+        .rates(&s, &at)
+        .vertical_speed_mps;
     assert!((w_cusf - 4.8811).abs() < 1e-3, "{w_cusf}");
     let conner = balloon("type = \"k1500\"\nneck_lift = 2.0", 1.0, false).expect("plan");
     let a = conner.ascent(&conner.nominal_draw());
     let d = a.detail(&s, &at);
-    assert!((d.rates.vertical_speed_mps - 6.7148).abs() < 1e-3, "{:?}", d);
+    assert!(
+        (d.rates.vertical_speed_mps - 6.7148).abs() < 1e-3,
+        "{:?}",
+        d
+    );
     assert!(d.reynolds > 8.4e5 && d.reynolds < 8.6e5 && (d.cd - 0.1321).abs() < 1e-3);
     // The same with Morrison's sphere: also supercritical, a little faster or slower but ~5–7.
-    let morrison = balloon("type = \"k1500\"\nneck_lift = 2.0\ndrag = \"morrison\"", 1.0, false)
-        .expect("plan");
-    let w_m = morrison.ascent(&morrison.nominal_draw()).rates(&s, &at).vertical_speed_mps;
+    let morrison = balloon(
+        "type = \"k1500\"\nneck_lift = 2.0\ndrag = \"morrison\"",
+        1.0,
+        false,
+    )
+    .expect("plan");
+    let w_m = morrison
+        .ascent(&morrison.nominal_draw())
+        .rates(&s, &at)
+        .vertical_speed_mps;
     assert!(w_m > 4.0 && w_m < 8.0, "{w_m}");
 }
 
@@ -120,7 +135,10 @@ fn draws_scale_gas_mass_and_drag() {
     let b = balloon("type = \"k1500\"\ngas_mass = 0.6\ndrag = 0.25", 1.0, false).expect("plan");
     let at = conditions(0.0, 0.0);
     let s = state(0.0, at.air.temperature_k, at.air.temperature_k);
-    let nominal = b.ascent(&b.nominal_draw()).rates(&s, &at).vertical_speed_mps;
+    let nominal = b
+        .ascent(&b.nominal_draw())
+        .rates(&s, &at)
+        .vertical_speed_mps;
     let draw = AscentDraw {
         gas_mass_factor: 1.0,
         drag_scale: 1.21,
@@ -155,8 +173,12 @@ fn burst_altitude_against_the_closed_form_isothermal_estimate() {
         ("h1200", 0.5, 35_430.0, 34_483.0),
         ("k600", 0.25, 31_475.0, 30_981.0),
     ] {
-        let b = balloon(&format!("type = \"{code}\"\ngas_mass = {gas_kg}\ndrag = 0.25"), 0.5, false)
-            .expect("plan");
+        let b = balloon(
+            &format!("type = \"{code}\"\ngas_mass = {gas_kg}\ndrag = 0.25"),
+            0.5,
+            false,
+        )
+        .expect("plan");
         let a = b.ascent(&b.nominal_draw());
         let d = b.nominal_burst_diameter_m();
         let v_launch = canopy(&HELIUM, gas_kg, 288.15, 101_325.0).volume_m3;
@@ -183,7 +205,10 @@ fn burst_altitude_against_the_closed_form_isothermal_estimate() {
             "{code}: closed form {h_closed:.0} m, standard atmosphere {z:.0} m ({:+.0} m)",
             z - h_closed
         );
-        assert!((h_closed - closed_form_m).abs() < 2.0, "{code} closed {h_closed}");
+        assert!(
+            (h_closed - closed_form_m).abs() < 2.0,
+            "{code} closed {h_closed}"
+        );
         assert!((z - marched_m).abs() < 2.0, "{code} marched {z}");
 
         assert!((z - h_closed).abs() < 0.03 * h_closed);
@@ -212,13 +237,23 @@ fn with_the_thermal_model_off_the_gas_is_at_ambient() {
 }
 
 /// RK4 of (T_g, T_f) for a balloon held at one altitude (a floater: w = 0).
-fn relax(a: &PhysicalAscent, at: &Conditions, z: f64, tg0: f64, tf0: f64, seconds: f64) -> (f64, f64) {
+fn relax(
+    a: &PhysicalAscent,
+    at: &Conditions,
+    z: f64,
+    tg0: f64,
+    tf0: f64,
+    seconds: f64,
+) -> (f64, f64) {
     let (mut tg, mut tf) = (tg0, tf0);
     let dt = 0.5;
     let f = |tg: f64, tf: f64| {
         let r = a.rates(&state(z, tg, tf), at);
         assert_eq!(r.vertical_speed_mps, 0.0);
-        (r.gas_temperature_rate_k_per_s, r.film_temperature_rate_k_per_s)
+        (
+            r.gas_temperature_rate_k_per_s,
+            r.film_temperature_rate_k_per_s,
+        )
     };
     let mut t = 0.0;
     while t < seconds {
@@ -235,7 +270,16 @@ fn relax(a: &PhysicalAscent, at: &Conditions, z: f64, tg0: f64, tf0: f64, second
 
 /// A floater: 0.3 kg of helium under a 1.5 kg envelope and 5 kg payload cannot rise (w = 0).
 fn floater(film: FilmProperties) -> PhysicalAscent {
-    PhysicalAscent::new(&HELIUM, 0.3, 1.5, 5.0, DragModel::Conner, 1.0, 9.44, Some(film))
+    PhysicalAscent::new(
+        &HELIUM,
+        0.3,
+        1.5,
+        5.0,
+        DragModel::Conner,
+        1.0,
+        9.44,
+        Some(film),
+    )
 }
 
 /// Limit case: no sun (midnight) and no radiation exchange (a film with no infrared
@@ -250,7 +294,7 @@ fn without_sun_and_radiation_film_and_gas_relax_to_the_air_temperature() {
     };
     let a = floater(no_ir);
     let midnight = unix("2024-06-21T05:10:00Z");
-    assert!(sun_position(midnight, LAT, LON).elevation_rad < 0.0);
+    assert!(sun_position(midnight, LAT, LON).sin_elevation < 0.0);
     for z in [0.0, 10_000.0] {
         let at = conditions(midnight, z);
         let t_air = at.air.temperature_k;
@@ -272,12 +316,20 @@ fn at_rest_the_film_runs_cold_at_night_and_warm_in_the_sun() {
     let at_night = conditions(unix("2024-06-21T05:10:00Z"), 0.0);
     let t_air = at_night.air.temperature_k;
     let (tg, tf) = relax(&a, &at_night, 0.0, t_air, t_air, 4.0 * 3600.0);
-    eprintln!("night, at rest, sea level: film {:+.2} K, gas {:+.2} K", tf - t_air, tg - t_air);
+    eprintln!(
+        "night, at rest, sea level: film {:+.2} K, gas {:+.2} K",
+        tf - t_air,
+        tg - t_air
+    );
     assert!(tf < t_air - 2.0 && tf > t_air - 20.0, "{tf}");
     assert!((tg - tf).abs() < 0.1);
     let at_noon = conditions(unix("2024-06-21T17:10:00Z"), 0.0);
     let (tg, tf) = relax(&a, &at_noon, 0.0, t_air, t_air, 4.0 * 3600.0);
-    eprintln!("noon, at rest, sea level: film {:+.2} K, gas {:+.2} K", tf - t_air, tg - t_air);
+    eprintln!(
+        "noon, at rest, sea level: film {:+.2} K, gas {:+.2} K",
+        tf - t_air,
+        tg - t_air
+    );
     assert!(tf > t_air + 1.0, "{tf}");
 }
 
@@ -299,12 +351,26 @@ fn fly(a: &PhysicalAscent, launch_unix: f64, probe_m: f64) -> AscentSummary {
         let mut s = state(z, tg, tf);
         s.t_s = t;
         let r = a.rates(&s, &conditions(launch_unix + t, z));
-        (r.vertical_speed_mps, r.gas_temperature_rate_k_per_s, r.film_temperature_rate_k_per_s)
+        (
+            r.vertical_speed_mps,
+            r.gas_temperature_rate_k_per_s,
+            r.film_temperature_rate_k_per_s,
+        )
     };
     while t < 6.0 * 3600.0 {
         let k1 = f(t, z, tg, tf);
-        let k2 = f(t + 0.5 * dt, z + 0.5 * dt * k1.0, tg + 0.5 * dt * k1.1, tf + 0.5 * dt * k1.2);
-        let k3 = f(t + 0.5 * dt, z + 0.5 * dt * k2.0, tg + 0.5 * dt * k2.1, tf + 0.5 * dt * k2.2);
+        let k2 = f(
+            t + 0.5 * dt,
+            z + 0.5 * dt * k1.0,
+            tg + 0.5 * dt * k1.1,
+            tf + 0.5 * dt * k1.2,
+        );
+        let k3 = f(
+            t + 0.5 * dt,
+            z + 0.5 * dt * k2.0,
+            tg + 0.5 * dt * k2.1,
+            tf + 0.5 * dt * k2.2,
+        );
         let k4 = f(t + dt, z + dt * k3.0, tg + dt * k3.1, tf + dt * k3.2);
         let z_new = z + dt / 6.0 * (k1.0 + 2.0 * k2.0 + 2.0 * k3.0 + k4.0);
         tg += dt / 6.0 * (k1.1 + 2.0 * k2.1 + 2.0 * k3.1 + k4.1);
@@ -345,7 +411,11 @@ fn a_daytime_ascent_is_warmer_than_a_night_one() {
     let day = fly(&a, unix("2024-06-21T17:09:00Z"), 20_000.0);
     let night = fly(&a, unix("2024-06-21T05:09:00Z"), 20_000.0);
     let off = balloon("type = \"k1500\"\nneck_lift = 2.0", 1.0, false).expect("plan");
-    let ambient = fly(&off.ascent(&off.nominal_draw()), unix("2024-06-21T17:09:00Z"), 20_000.0);
+    let ambient = fly(
+        &off.ascent(&off.nominal_draw()),
+        unix("2024-06-21T17:09:00Z"),
+        20_000.0,
+    );
     for (name, s) in [("day", &day), ("night", &night), ("thermal off", &ambient)] {
         eprintln!(
             "{name}: at 20 km gas {:+.1} K film {:+.1} K vs air; burst {:.0} m after {:.0} s",
@@ -358,7 +428,11 @@ fn a_daytime_ascent_is_warmer_than_a_night_one() {
     assert_eq!(ambient.gas_minus_air_k, 0.0);
     // All three burst between 25 and 40 km.
     for s in [&day, &night, &ambient] {
-        assert!(s.burst_alt_m > 25_000.0 && s.burst_alt_m < 40_000.0, "{}", s.burst_alt_m);
+        assert!(
+            s.burst_alt_m > 25_000.0 && s.burst_alt_m < 40_000.0,
+            "{}",
+            s.burst_alt_m
+        );
     }
 }
 
@@ -372,54 +446,100 @@ fn the_terminator_is_negative_at_launch_and_crosses_zero_at_burst() {
     assert!((term - (b.launch_diameter_m - 9.44)).abs() < 1e-9, "{term}");
     assert!((b.launch_diameter_m - 1.850_01).abs() < 1e-4);
     let high = conditions(0.0, 40_000.0);
-    assert!(a.terminator(&state(40_000.0, 0.0, 0.0), &high).unwrap_or(f64::NAN) > 0.0);
+    assert!(
+        a.terminator(&state(40_000.0, 0.0, 0.0), &high)
+            .unwrap_or(f64::NAN)
+            > 0.0
+    );
 }
 
 #[test]
 fn neck_lift_and_gas_mass_describe_the_same_balloon() {
     let a = balloon("type = \"k1500\"\nneck_lift = 2.0", 1.0, true).expect("plan");
-    let b = balloon(&format!("type = \"k1500\"\ngas_mass = {}", a.gas_mass_kg()), 1.0, true)
-        .expect("plan");
+    let b = balloon(
+        &format!("type = \"k1500\"\ngas_mass = {}", a.gas_mass_kg()),
+        1.0,
+        true,
+    )
+    .expect("plan");
     assert!((b.neck_lift_kg - 2.0).abs() < 1e-12);
     assert!((a.free_lift_kg - b.free_lift_kg).abs() < 1e-12);
     // Overrides win over the table.
-    let c = balloon("type = \"k1500\"\nmass = 1.6\nburst_diameter = 10.0\nneck_lift = 2.0", 1.0, true)
-        .expect("plan");
-    assert_eq!((c.balloon_mass_kg, c.nominal_burst_diameter_m()), (1.6, 10.0));
+    let c = balloon(
+        "type = \"k1500\"\nmass = 1.6\nburst_diameter = 10.0\nneck_lift = 2.0",
+        1.0,
+        true,
+    )
+    .expect("plan");
+    assert_eq!(
+        (c.balloon_mass_kg, c.nominal_burst_diameter_m()),
+        (1.6, 10.0)
+    );
     // Hydrogen: ρ_air/ρ_H2 = R_H2/R_air = 14.368, so 2 kg neck lift needs 0.2608 kg.
-    let h = balloon("type = \"k1500\"\ngas = \"hydrogen\"\nneck_lift = 2.0", 1.0, true).expect("plan");
+    let h = balloon(
+        "type = \"k1500\"\ngas = \"hydrogen\"\nneck_lift = 2.0",
+        1.0,
+        true,
+    )
+    .expect("plan");
     assert!((h.gas_mass_kg() - 3.5 / (4124.5 / 287.053 - 1.0)).abs() < 2e-4);
     let text = a.describe();
-    assert!(text.contains("k1500 (Kaymont)") && text.contains("helium") && text.contains("free lift 1.000 kg"), "{text}");
+    assert!(
+        text.contains("k1500 (Kaymont)")
+            && text.contains("helium")
+            && text.contains("free lift 1.000 kg"),
+        "{text}"
+    );
 }
 
 fn input_error(r: habrisk::Result<PhysicalBalloon>) -> (String, String, String) {
     match r {
-        Err(habrisk::Error::Input { file, place, reason }) => (file, place, reason),
+        Err(habrisk::Error::Input {
+            file,
+            place,
+            reason,
+        }) => (file, place, reason),
         other => panic!("expected bad input, got {other:?}"),
     }
 }
 
 #[test]
 fn impossible_balloons_are_bad_input_that_says_why() {
-    let (file, place, reason) = input_error(balloon("type = \"k1501\"\nneck_lift = 2.0", 1.0, true));
-    assert_eq!((file.as_str(), place.as_str()), ("test-plan.toml", "balloon.type"));
+    let (file, place, reason) =
+        input_error(balloon("type = \"k1501\"\nneck_lift = 2.0", 1.0, true));
+    assert_eq!(
+        (file.as_str(), place.as_str()),
+        ("test-plan.toml", "balloon.type")
+    );
     assert_eq!(reason, "unknown balloon `k1501`: see `habrisk balloons`");
 
     let (_, place, reason) = input_error(balloon("type = \"k1500\"\nneck_lift = 0.8", 1.0, true));
     assert_eq!(place, "balloon.neck_lift");
-    assert!(reason.starts_with("free lift is negative: add gas"), "{reason}");
+    assert!(
+        reason.starts_with("free lift is negative: add gas"),
+        "{reason}"
+    );
 
     // 0.35 kg of helium under a 1.5 kg balloon: neck lift 0.68 kg, less than the 1 kg payload.
     let (_, place, reason) = input_error(balloon("type = \"k1500\"\ngas_mass = 0.35", 1.0, true));
     assert_eq!(place, "balloon.gas_mass");
-    assert!(reason.starts_with("free lift is negative: add gas"), "{reason}");
+    assert!(
+        reason.starts_with("free lift is negative: add gas"),
+        "{reason}"
+    );
 
     // A k50 (burst diameter 0.88 m) with 1 kg of neck lift is 1.24 m across on the ground.
     let (_, place, reason) = input_error(balloon("type = \"k50\"\nneck_lift = 1.0", 0.2, true));
     assert_eq!(place, "balloon.type");
-    assert!(reason.contains("burst diameter 0.88 m") && reason.contains("burst on the ground"), "{reason}");
-    let (_, place, _) = input_error(balloon("type = \"k1500\"\nburst_diameter = 1.0\nneck_lift = 2.0", 1.0, true));
+    assert!(
+        reason.contains("burst diameter 0.88 m") && reason.contains("burst on the ground"),
+        "{reason}"
+    );
+    let (_, place, _) = input_error(balloon(
+        "type = \"k1500\"\nburst_diameter = 1.0\nneck_lift = 2.0",
+        1.0,
+        true,
+    ));
     assert_eq!(place, "balloon.burst_diameter");
 }
 
@@ -441,7 +561,52 @@ fn rates_are_finite_over_the_flight_envelope() {
     }
     let heavy = floater(LATEX_FILM);
     let at = conditions(noon, 0.0);
-    assert_eq!(heavy.rates(&state(0.0, 288.15, 288.15), &at).vertical_speed_mps, 0.0);
+    assert_eq!(
+        heavy
+            .rates(&state(0.0, 288.15, 288.15), &at)
+            .vertical_speed_mps,
+        0.0
+    );
     // Gravity is the shared constant.
     assert_eq!(G0, 9.80665);
+}
+
+/// The thermal equations must not be stiff at the integrator's default step: for RK4 the decay
+/// rate λ = −∂(dT/dt)/∂T times the step must stay below 2.78 (the real-axis stability limit).
+/// λ is largest for the film high up, where it is thin-walled and radiates from 100+ m².
+#[test]
+fn thermal_rates_are_not_stiff_at_the_default_step() {
+    let b = balloon("type = \"k1500\"\nneck_lift = 2.0", 1.0, true).expect("plan");
+    let a = b.ascent(&b.nominal_draw());
+    let noon = unix("2024-06-21T17:09:00Z");
+    let mut worst: (f64, f64, &str) = (0.0, 0.0, "");
+    for z in [
+        0.0, 5_000.0, 10_000.0, 15_000.0, 20_000.0, 25_000.0, 30_000.0, 34_000.0,
+    ] {
+        let at = conditions(noon, z);
+        let t = at.air.temperature_k;
+        let (tg, tf) = (t + 10.0, t + 20.0);
+        let h = 0.01;
+        let r0 = a.rates(&state(z, tg, tf), &at);
+        let rf = a.rates(&state(z, tg, tf + h), &at);
+        let rg = a.rates(&state(z, tg + h, tf), &at);
+        let lambda_f = -(rf.film_temperature_rate_k_per_s - r0.film_temperature_rate_k_per_s) / h;
+        let lambda_g = -(rg.gas_temperature_rate_k_per_s - r0.gas_temperature_rate_k_per_s) / h;
+        for (l, which) in [(lambda_f, "film"), (lambda_g, "gas")] {
+            if l > worst.0 {
+                worst = (l, z, which);
+            }
+        }
+    }
+    eprintln!(
+        "largest thermal decay rate {:.4}/s ({} at {} m): time constant {:.1} s",
+        worst.0,
+        worst.2,
+        worst.1,
+        1.0 / worst.0
+    );
+    assert!(
+        worst.0 * habrisk::plan::DEFAULT_TIME_STEP_S < 2.78,
+        "{worst:?}"
+    );
 }

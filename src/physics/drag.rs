@@ -167,10 +167,53 @@ pub fn terminal_speed(
     }
 }
 
+/// Solve C_d(Re)·Re² = c for Conner & Arena's fit, piece by piece: the two constant pieces in
+/// closed form, the quartic piece (where Re²C_d is increasing, tested) by Newton's method kept
+/// inside the bracket [1e5, 1.2e6] with bisection as the fallback. At most 60 steps; typically 4.
+fn solve_conner(c: f64) -> f64 {
+    let sub = (c / CONNER_CD_SUBCRITICAL).sqrt();
+    if sub < CONNER_RE_LOW {
+        return sub;
+    }
+    let sup = (c / CONNER_CD_SUPERCRITICAL).sqrt();
+    if sup >= CONNER_RE_HIGH {
+        return sup;
+    }
+    // f(Re) = Re² P(Re) − c, increasing on the bracket, f(lo) < 0 ≤ f(hi) here.
+    let f = |re: f64| {
+        let p = conner_cd(re);
+        let dp = -2.568e-6 + re * (2.0 * 4.707e-12 + re * (-3.0 * 4.04e-18 + re * 4.0 * 1.309e-24));
+        (re * re * p - c, 2.0 * re * p + re * re * dp)
+    };
+    let (mut lo, mut hi) = (CONNER_RE_LOW, CONNER_RE_HIGH);
+    // Start where the chord of Re²C_d between the bounds meets c.
+    let (f_lo, f_hi) = (f(lo).0, f(hi).0);
+    let mut x = lo + (hi - lo) * (-f_lo / (f_hi - f_lo)).clamp(0.0, 1.0);
+    for _ in 0..60 {
+        let (fx, dfx) = f(x);
+        if fx < 0.0 {
+            lo = x;
+        } else {
+            hi = x;
+        }
+        let mut next = x - fx / dfx;
+        if !(next > lo && next < hi) {
+            next = 0.5 * (lo + hi);
+        }
+        if (next - x).abs() <= 1e-12 * x {
+            return next;
+        }
+        x = next;
+    }
+    x
+}
+
 /// Solve s·C_d(Re)·Re² = target for Re (smallest root; see [`terminal_speed`]).
 fn solve_reynolds(model: DragModel, scale: f64, target: f64) -> f64 {
-    if let DragModel::Constant(cd) = model {
-        return (target / (scale * cd)).sqrt();
+    match model {
+        DragModel::Constant(cd) => return (target / (scale * cd)).sqrt(),
+        DragModel::Conner => return solve_conner(target / scale),
+        DragModel::Morrison => {}
     }
     let ln_target = target.ln();
     // g(x) = ln(s C_d(e^x)) + 2x − ln target, increasing where Re²C_d is.

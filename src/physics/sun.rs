@@ -17,8 +17,8 @@ pub const SOLAR_CONSTANT_W_M2: f64 = 1361.0;
 /// Where the Sun is.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SunPosition {
-    /// Elevation above the horizon, radians (negative: below it).
-    pub elevation_rad: f64,
+    /// Sine of the elevation above the horizon (negative: below it) = cos of the zenith angle.
+    pub sin_elevation: f64,
     /// Declination, radians.
     pub declination_rad: f64,
     /// Earth–Sun distance, AU.
@@ -28,6 +28,11 @@ pub struct SunPosition {
 }
 
 impl SunPosition {
+    /// Elevation above the horizon, radians (negative: below it).
+    pub fn elevation_rad(&self) -> f64 {
+        self.sin_elevation.asin()
+    }
+
     /// (1 AU / R)²: the factor on the solar constant.
     pub fn distance_factor(&self) -> f64 {
         1.0 / (self.distance_au * self.distance_au)
@@ -85,7 +90,7 @@ pub fn sun_position(time_unix_s: f64, lat_deg: f64, lon_deg: f64) -> SunPosition
         + lat.cos() * declination.cos() * hour_angle.cos())
     .clamp(-1.0, 1.0);
     SunPosition {
-        elevation_rad: PI / 2.0 - cos_zenith.acos(),
+        sin_elevation: cos_zenith,
         declination_rad: declination,
         distance_au,
         equation_of_time_min,
@@ -133,11 +138,11 @@ mod tests {
         let noon = unix(2024, 6, 21, 12, 0) + 60.0 * (4.0 * 76.9 - s.equation_of_time_min);
         let at_noon = sun_position(noon, 39.0, -76.9);
         let expect = 90.0 - (39.0 - at_noon.declination_rad.to_degrees()).abs();
-        assert!((at_noon.elevation_rad.to_degrees() - expect).abs() < 0.01);
+        assert!((at_noon.elevation_rad().to_degrees() - expect).abs() < 0.01);
         assert!((expect - 74.43).abs() < 0.02, "{expect}");
         // Twelve hours later it is night (−(90 − 39 − 23.4)°, midnight sun depression).
         let midnight = sun_position(noon + 43_200.0, 39.0, -76.9);
-        assert!((midnight.elevation_rad.to_degrees() - -27.57).abs() < 0.05);
+        assert!((midnight.elevation_rad().to_degrees() - -27.57).abs() < 0.05);
     }
 
     /// Perihelion 2024-01-03 00:39 UTC at 0.983 307 AU; aphelion 2024-07-05 05:06 UTC at

@@ -116,8 +116,9 @@ pub fn default_ground_temperature_k(terrain_m: f64) -> f64 {
 /// Thermal conductivity of air, W/(m·K): USSA 1976 eq 53,
 /// k = 2.64638e-3 T^1.5 / (T + 245.4·10^(−12/T)).
 pub fn air_thermal_conductivity_w_per_m_k(temperature_k: f64) -> f64 {
-    2.646_38e-3 * temperature_k.powf(1.5)
-        / (temperature_k + 245.4 * 10f64.powf(-12.0 / temperature_k))
+    // T^1.5 as T·√T and 10^(−12/T) as e^(−12 ln 10 / T): the same formula, cheaper.
+    2.646_38e-3 * temperature_k * temperature_k.sqrt()
+        / (temperature_k + 245.4 * (-12.0 * std::f64::consts::LN_10 / temperature_k).exp())
 }
 
 /// Direct-beam atmospheric transmissivity from the air mass (Farley 2005):
@@ -174,7 +175,7 @@ pub fn radiation_environment(
     air: &AirState,
     surface: &SurfaceState,
 ) -> Radiation {
-    let sin_el = sun.elevation_rad.sin();
+    let sin_el = sun.sin_elevation;
     let albedo = surface
         .albedo
         .filter(|a| a.is_finite())
@@ -246,7 +247,7 @@ impl HeatFlows {
 /// Natural-convection Nusselt number of a sphere, Nu = 2 + 0.6 Ra^¼ (DESIGN.md; the Ranz–Marshall
 /// form used by Farley 2005).
 pub fn natural_nusselt(rayleigh: f64) -> f64 {
-    2.0 + 0.6 * rayleigh.max(0.0).powf(0.25)
+    2.0 + 0.6 * rayleigh.max(0.0).sqrt().sqrt()
 }
 
 /// Forced-convection Nusselt number of a sphere, Nu = 2 + 0.47 Re^½ Pr^⅓ (Farley 2005).
