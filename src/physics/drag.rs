@@ -186,9 +186,8 @@ fn solve_conner(c: f64) -> f64 {
         (re * re * p - c, 2.0 * re * p + re * re * dp)
     };
     let (mut lo, mut hi) = (CONNER_RE_LOW, CONNER_RE_HIGH);
-    // Start where the chord of Re²C_d between the bounds meets c.
-    let (f_lo, f_hi) = (f(lo).0, f(hi).0);
-    let mut x = lo + (hi - lo) * (-f_lo / (f_hi - f_lo)).clamp(0.0, 1.0);
+    // Start from the subcritical guess.
+    let mut x = sub.clamp(lo, hi);
     for _ in 0..60 {
         let (fx, dfx) = f(x);
         if fx < 0.0 {
@@ -196,14 +195,17 @@ fn solve_conner(c: f64) -> f64 {
         } else {
             hi = x;
         }
-        let mut next = x - fx / dfx;
-        if !(next > lo && next < hi) {
-            next = 0.5 * (lo + hi);
+        let step = fx / dfx;
+        // Converged (this also catches fx == 0 exactly, where x is a bracket end).
+        if step.abs() <= 1e-12 * x {
+            return x - step;
         }
-        if (next - x).abs() <= 1e-12 * x {
-            return next;
-        }
-        x = next;
+        let next = x - step;
+        x = if next > lo && next < hi {
+            next
+        } else {
+            0.5 * (lo + hi)
+        };
     }
     x
 }

@@ -56,39 +56,43 @@ pub fn sun_position(time_unix_s: f64, lat_deg: f64, lon_deg: f64) -> SunPosition
     let m = 357.529_11 + t * (35_999.050_29 - 0.000_153_7 * t);
     // Eccentricity of the Earth's orbit (Meeus 25.4).
     let e = 0.016_708_634 - t * (0.000_042_037 + 0.000_000_126_7 * t);
-    // Equation of the centre, degrees.
-    let mr = m * d2r;
-    let c = mr.sin() * (1.914_602 - t * (0.004_817 + 0.000_014 * t))
-        + (2.0 * mr).sin() * (0.019_993 - 0.000_101 * t)
-        + (3.0 * mr).sin() * 0.000_289;
+    // Equation of the centre, degrees. Multiple angles from sin M, cos M (sin 2M = 2 sM cM,
+    // sin 3M = 3 sM − 4 sM³): the same terms with fewer trigonometric calls.
+    let (s_m, c_m) = (m * d2r).sin_cos();
+    let sin_2m = 2.0 * s_m * c_m;
+    let sin_3m = s_m * (3.0 - 4.0 * s_m * s_m);
+    let c = s_m * (1.914_602 - t * (0.004_817 + 0.000_014 * t))
+        + sin_2m * (0.019_993 - 0.000_101 * t)
+        + sin_3m * 0.000_289;
     let true_longitude = l0 + c;
     let true_anomaly = m + c;
     // Radius vector, AU (Meeus 25.5).
     let distance_au = 1.000_001_018 * (1.0 - e * e) / (1.0 + e * (true_anomaly * d2r).cos());
     // Apparent longitude (nutation and aberration), degrees.
-    let omega = (125.04 - 1934.136 * t) * d2r;
-    let lambda = (true_longitude - 0.005_69 - 0.004_78 * omega.sin()) * d2r;
+    let (s_omega, c_omega) = ((125.04 - 1934.136 * t) * d2r).sin_cos();
+    let lambda = (true_longitude - 0.005_69 - 0.004_78 * s_omega) * d2r;
     // Mean obliquity of the ecliptic (Meeus 22.2), corrected for nutation, degrees.
     let eps0 =
         23.0 + (26.0 + (21.448 - t * (46.815 + t * (0.000_59 - t * 0.001_813))) / 60.0) / 60.0;
-    let eps = (eps0 + 0.002_56 * omega.cos()) * d2r;
-    let declination = (eps.sin() * lambda.sin()).asin();
-    // Equation of time, minutes (Meeus 28.3, NOAA form).
-    let y = (eps / 2.0).tan().powi(2);
-    let l0r = l0 * d2r;
-    let eot_rad = y * (2.0 * l0r).sin() - 2.0 * e * mr.sin()
-        + 4.0 * e * y * mr.sin() * (2.0 * l0r).cos()
-        - 0.5 * y * y * (4.0 * l0r).sin()
-        - 1.25 * e * e * (2.0 * mr).sin();
+    let (s_eps, c_eps) = ((eps0 + 0.002_56 * c_omega) * d2r).sin_cos();
+    let sin_decl = s_eps * lambda.sin();
+    let cos_decl = (1.0 - sin_decl * sin_decl).max(0.0).sqrt();
+    // Equation of time, minutes (Meeus 28.3, NOAA form); y = tan²(ε/2) = (1 − cos ε)/(1 + cos ε).
+    let y = (1.0 - c_eps) / (1.0 + c_eps);
+    let (s_2l0, c_2l0) = (2.0 * l0 * d2r).sin_cos();
+    let sin_4l0 = 2.0 * s_2l0 * c_2l0;
+    let eot_rad = y * s_2l0 - 2.0 * e * s_m + 4.0 * e * y * s_m * c_2l0
+        - 0.5 * y * y * sin_4l0
+        - 1.25 * e * e * sin_2m;
     let equation_of_time_min = 4.0 * eot_rad / d2r;
-    // True solar time and hour angle.
+    // True solar time (minutes) and hour angle HA = TST/4 − 180° (cos is periodic, so TST needs
+    // no second reduction).
     let minutes_of_day = (time_unix_s / 60.0).rem_euclid(1440.0);
-    let true_solar_min = (minutes_of_day + equation_of_time_min + 4.0 * lon_deg).rem_euclid(1440.0);
-    let hour_angle = (true_solar_min / 4.0 - 180.0) * d2r;
-    let lat = lat_deg * d2r;
-    let cos_zenith = (lat.sin() * declination.sin()
-        + lat.cos() * declination.cos() * hour_angle.cos())
-    .clamp(-1.0, 1.0);
+    let true_solar_min = minutes_of_day + equation_of_time_min + 4.0 * lon_deg;
+    let cos_hour_angle = ((true_solar_min / 4.0 - 180.0) * d2r).cos();
+    let (s_lat, c_lat) = (lat_deg * d2r).sin_cos();
+    let cos_zenith = (s_lat * sin_decl + c_lat * cos_decl * cos_hour_angle).clamp(-1.0, 1.0);
+    let declination = sin_decl.asin();
     SunPosition {
         sin_elevation: cos_zenith,
         declination_rad: declination,
