@@ -10,8 +10,9 @@
 //! Beyond the paper's equations habrisk adds one of Farley's terms that the paper leaves out: the
 //! infrared from the sky on the upper part of the canopy (`sky_ir_w`). Without it the film emits
 //! from both faces (eq 11) but receives infrared only from the ground on A_down (eq 9), and a
-//! balloon at rest at night near the ground would run some 30 K below the air; with it the film
-//! in an isothermal black enclosure stays at the enclosure's temperature (Kirchhoff; tested).
+//! balloon at rest at night near the ground would run roughly 20 K below the air (a hand estimate;
+//! 7 K with the term, tested). With it the film in an isothermal black enclosure stays at the
+//! enclosure's temperature (Kirchhoff; tested).
 
 use std::f64::consts::PI;
 
