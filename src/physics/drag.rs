@@ -309,9 +309,15 @@ mod tests {
     }
 
     /// The published constants are the polynomial's values at the bounds: the jump is below 1e-15
-    /// at Re = 1e5 and below 1e-15 at Re = 1.2e6 (measured: 0 and 4.7e-16).
+    /// at Re = 1e5 and below 1e-15 at Re = 1.2e6 (measured: 0 and 1.9e-16 in f64 with the Horner form, 4.6e-16 with powers).
     #[test]
     fn conner_fit_is_continuous_at_both_bounds() {
+        // The jump of the published fit itself: polynomial at the bound minus the constant.
+        eprintln!(
+            "Conner jumps: at 1e5 {:e}, at 1.2e6 {:e}",
+            poly(CONNER_RE_LOW) - CONNER_CD_SUBCRITICAL,
+            CONNER_CD_SUPERCRITICAL - conner_cd(CONNER_RE_HIGH * (1.0 - 1e-15))
+        );
         let below = conner_cd(CONNER_RE_LOW * (1.0 - 1e-12));
         let at = conner_cd(CONNER_RE_LOW);
         assert!((below - at).abs() < 1e-12, "jump at 1e5: {}", below - at);
