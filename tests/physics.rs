@@ -610,3 +610,36 @@ fn thermal_rates_are_not_stiff_at_the_default_step() {
         "{worst:?}"
     );
 }
+
+/// C_d continuity seen from the ascent rate: sweeping the net force in 0.1 % steps across both
+/// Conner bounds (Re 1e5 and 1.2e6) moves w smoothly (each step changes w by less than 0.1 %,
+/// never backwards). Morrison's crisis, by contrast, makes w jump (documented in docs/physics.md).
+#[test]
+fn the_conner_ascent_rate_is_continuous_across_the_fit_bounds() {
+    use habrisk::physics::drag::terminal_speed;
+    let (rho, r, mu) = (1.225, 1.0, 1.789e-5);
+    let area = std::f64::consts::PI * r * r;
+    let sweep = |model| {
+        let mut force = 0.5;
+        let mut last: Option<(f64, f64)> = None;
+        let mut largest_step: f64 = 0.0;
+        let mut crossed = (false, false);
+        while force < 200.0 {
+            let t = terminal_speed(model, 1.0, force, rho, r, area, mu);
+            if let Some((w0, re0)) = last {
+                largest_step = largest_step.max(t.speed_mps / w0 - 1.0);
+                assert!(t.speed_mps >= w0, "w fell at F {force}");
+                crossed.0 |= re0 < 1e5 && t.reynolds >= 1e5;
+                crossed.1 |= re0 < 1.2e6 && t.reynolds >= 1.2e6;
+            }
+            last = Some((t.speed_mps, t.reynolds));
+            force *= 1.001;
+        }
+        (largest_step, crossed)
+    };
+    let (step, crossed) = sweep(DragModel::Conner);
+    assert!(crossed.0 && crossed.1, "the sweep must cross both bounds");
+    assert!(step < 1e-3, "largest relative step of w {step}");
+    let (step, _) = sweep(DragModel::Morrison);
+    assert!(step > 0.05, "Morrison's crisis jump {step}");
+}
