@@ -465,4 +465,20 @@ mod tests {
         // (2/5)·g/R_air = 0.4·9.80665/287.053 = 13.665 K/km.
         assert!((rate * 1000.0 + 13.665).abs() < 0.01, "{rate}");
     }
+
+    /// The algebraic solution satisfies eq 6 as the paper writes it: with X = dT_g/dt and
+    /// dV/dt = V (X/T_g − ṗ/p) from the ideal gas law, X = Q̇/(c_v m_g) + (1 − γ)(T_g/V) dV/dt.
+    #[test]
+    fn gas_rate_satisfies_eq_6_with_the_volume_rate() {
+        let air = air_at(15_000.0);
+        let (q, m, tg, w) = (35.0, 0.56, 230.0, 5.5);
+        for gas in [&HELIUM, &crate::physics::gas::HYDROGEN] {
+            let x = gas_temperature_rate_k_per_s(q, gas, m, tg, &air, w);
+            let v = m * gas.gas_constant_j_per_kg_k * tg / air.pressure_pa;
+            let p_dot = -air.density_kg_m3 * G0 * w;
+            let v_dot = v * (x / tg - p_dot / air.pressure_pa);
+            let eq6 = q / (gas.cv_j_per_kg_k * m) + (1.0 - gas.gamma) * tg / v * v_dot;
+            assert!((x - eq6).abs() < 1e-12, "{} {x} {eq6}", gas.name);
+        }
+    }
 }
