@@ -29,7 +29,7 @@ pub struct GasProperties {
 /// - M = 4.002602 kg/kmol: CIAAW standard atomic weight of helium (IUPAC 2021).
 /// - R = R*/M with the USSA 1976 R* = 8314.32 J/(kmol·K) (the value [`crate::atmosphere`] uses
 ///   for air, so R_gas/R_air is the exact molar-mass ratio): 2077.2 J/(kg·K).
-/// - c_v = (3/2) R = 3115.9 J/(kg·K), γ = 5/3: monatomic ideal gas (kinetic theory; helium is
+/// - c_v = (3/2) R = 3115.8 J/(kg·K), γ = 5/3: monatomic ideal gas (kinetic theory; helium is
 ///   ideal to 0.1 % at balloon conditions).
 /// - μ = 1.865e-5 Pa·s at 273 K, ω = 0.66: G. A. Bird, *Molecular Gas Dynamics and the Direct
 ///   Simulation of Gas Flows*, Oxford 1994, Table A.1 (VHS model).
