@@ -167,10 +167,55 @@ pub fn terminal_speed(
     }
 }
 
+/// Solve C_d(Re)·Re² = c for Conner & Arena's fit, piece by piece: the two constant pieces in
+/// closed form, the quartic piece (where Re²C_d is increasing, tested) by Newton's method kept
+/// inside the bracket [1e5, 1.2e6] with bisection as the fallback. At most 60 steps; typically 4.
+fn solve_conner(c: f64) -> f64 {
+    let sub = (c / CONNER_CD_SUBCRITICAL).sqrt();
+    if sub < CONNER_RE_LOW {
+        return sub;
+    }
+    let sup = (c / CONNER_CD_SUPERCRITICAL).sqrt();
+    if sup >= CONNER_RE_HIGH {
+        return sup;
+    }
+    // f(Re) = Re² P(Re) − c, increasing on the bracket, f(lo) < 0 ≤ f(hi) here.
+    let f = |re: f64| {
+        let p = conner_cd(re);
+        let dp = -2.568e-6 + re * (2.0 * 4.707e-12 + re * (-3.0 * 4.04e-18 + re * 4.0 * 1.309e-24));
+        (re * re * p - c, 2.0 * re * p + re * re * dp)
+    };
+    let (mut lo, mut hi) = (CONNER_RE_LOW, CONNER_RE_HIGH);
+    // Start from the subcritical guess.
+    let mut x = sub.clamp(lo, hi);
+    for _ in 0..60 {
+        let (fx, dfx) = f(x);
+        if fx < 0.0 {
+            lo = x;
+        } else {
+            hi = x;
+        }
+        let step = fx / dfx;
+        // Converged (this also catches fx == 0 exactly, where x is a bracket end).
+        if step.abs() <= 1e-12 * x {
+            return x - step;
+        }
+        let next = x - step;
+        x = if next > lo && next < hi {
+            next
+        } else {
+            0.5 * (lo + hi)
+        };
+    }
+    x
+}
+
 /// Solve s·C_d(Re)·Re² = target for Re (smallest root; see [`terminal_speed`]).
 fn solve_reynolds(model: DragModel, scale: f64, target: f64) -> f64 {
-    if let DragModel::Constant(cd) = model {
-        return (target / (scale * cd)).sqrt();
+    match model {
+        DragModel::Constant(cd) => return (target / (scale * cd)).sqrt(),
+        DragModel::Conner => return solve_conner(target / scale),
+        DragModel::Morrison => {}
     }
     let ln_target = target.ln();
     // g(x) = ln(s C_d(e^x)) + 2x − ln target, increasing where Re²C_d is.
@@ -264,9 +309,15 @@ mod tests {
     }
 
     /// The published constants are the polynomial's values at the bounds: the jump is below 1e-15
-    /// at Re = 1e5 and below 1e-15 at Re = 1.2e6 (measured: 0 and 4.7e-16).
+    /// at Re = 1e5 and below 1e-15 at Re = 1.2e6 (measured: 0 and 1.9e-16 in f64 with the Horner form, 4.6e-16 with powers).
     #[test]
     fn conner_fit_is_continuous_at_both_bounds() {
+        // The jump of the published fit itself: polynomial at the bound minus the constant.
+        eprintln!(
+            "Conner jumps: at 1e5 {:e}, at 1.2e6 {:e}",
+            poly(CONNER_RE_LOW) - CONNER_CD_SUBCRITICAL,
+            CONNER_CD_SUPERCRITICAL - conner_cd(CONNER_RE_HIGH * (1.0 - 1e-15))
+        );
         let below = conner_cd(CONNER_RE_LOW * (1.0 - 1e-12));
         let at = conner_cd(CONNER_RE_LOW);
         assert!((below - at).abs() < 1e-12, "jump at 1e5: {}", below - at);

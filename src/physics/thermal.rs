@@ -10,8 +10,9 @@
 //! Beyond the paper's equations habrisk adds one of Farley's terms that the paper leaves out: the
 //! infrared from the sky on the upper part of the canopy (`sky_ir_w`). Without it the film emits
 //! from both faces (eq 11) but receives infrared only from the ground on A_down (eq 9), and a
-//! balloon at rest at night near the ground would run some 30 K below the air; with it the film
-//! in an isothermal black enclosure stays at the enclosure's temperature (Kirchhoff; tested).
+//! balloon at rest at night near the ground would run roughly 20 K below the air (a hand estimate;
+//! 7 K with the term, tested). With it the film in an isothermal black enclosure stays at the
+//! enclosure's temperature (Kirchhoff; tested).
 
 use std::f64::consts::PI;
 
@@ -116,8 +117,9 @@ pub fn default_ground_temperature_k(terrain_m: f64) -> f64 {
 /// Thermal conductivity of air, W/(m·K): USSA 1976 eq 53,
 /// k = 2.64638e-3 T^1.5 / (T + 245.4·10^(−12/T)).
 pub fn air_thermal_conductivity_w_per_m_k(temperature_k: f64) -> f64 {
-    2.646_38e-3 * temperature_k.powf(1.5)
-        / (temperature_k + 245.4 * 10f64.powf(-12.0 / temperature_k))
+    // T^1.5 as T·√T and 10^(−12/T) as e^(−12 ln 10 / T): the same formula, cheaper.
+    2.646_38e-3 * temperature_k * temperature_k.sqrt()
+        / (temperature_k + 245.4 * (-12.0 * std::f64::consts::LN_10 / temperature_k).exp())
 }
 
 /// Direct-beam atmospheric transmissivity from the air mass (Farley 2005):
@@ -174,7 +176,7 @@ pub fn radiation_environment(
     air: &AirState,
     surface: &SurfaceState,
 ) -> Radiation {
-    let sin_el = sun.elevation_rad.sin();
+    let sin_el = sun.sin_elevation;
     let albedo = surface
         .albedo
         .filter(|a| a.is_finite())
@@ -246,7 +248,7 @@ impl HeatFlows {
 /// Natural-convection Nusselt number of a sphere, Nu = 2 + 0.6 Ra^¼ (DESIGN.md; the Ranz–Marshall
 /// form used by Farley 2005).
 pub fn natural_nusselt(rayleigh: f64) -> f64 {
-    2.0 + 0.6 * rayleigh.max(0.0).powf(0.25)
+    2.0 + 0.6 * rayleigh.max(0.0).sqrt().sqrt()
 }
 
 /// Forced-convection Nusselt number of a sphere, Nu = 2 + 0.47 Re^½ Pr^⅓ (Farley 2005).
@@ -462,5 +464,21 @@ mod tests {
         let rate = gas_temperature_rate_k_per_s(0.0, &HELIUM, 0.5, air.temperature_k, &air, 1.0);
         // (2/5)·g/R_air = 0.4·9.80665/287.053 = 13.665 K/km.
         assert!((rate * 1000.0 + 13.665).abs() < 0.01, "{rate}");
+    }
+
+    /// The algebraic solution satisfies eq 6 as the paper writes it: with X = dT_g/dt and
+    /// dV/dt = V (X/T_g − ṗ/p) from the ideal gas law, X = Q̇/(c_v m_g) + (1 − γ)(T_g/V) dV/dt.
+    #[test]
+    fn gas_rate_satisfies_eq_6_with_the_volume_rate() {
+        let air = air_at(15_000.0);
+        let (q, m, tg, w) = (35.0, 0.56, 230.0, 5.5);
+        for gas in [&HELIUM, &crate::physics::gas::HYDROGEN] {
+            let x = gas_temperature_rate_k_per_s(q, gas, m, tg, &air, w);
+            let v = m * gas.gas_constant_j_per_kg_k * tg / air.pressure_pa;
+            let p_dot = -air.density_kg_m3 * G0 * w;
+            let v_dot = v * (x / tg - p_dot / air.pressure_pa);
+            let eq6 = q / (gas.cv_j_per_kg_k * m) + (1.0 - gas.gamma) * tg / v * v_dot;
+            assert!((x - eq6).abs() < 1e-12, "{} {x} {eq6}", gas.name);
+        }
     }
 }
