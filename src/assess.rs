@@ -51,8 +51,8 @@ pub fn load_weather(plan: &FlightPlan, override_files: &[PathBuf]) -> Result<Box
     };
     let flat_terrain = plan.launch.altitude_m.unwrap_or(0.0);
     Ok(match spec {
-        WeatherSpec::Builtin(name) => Box::new(BuiltinWeather::new(&name, flat_terrain).ok_or_else(
-            || {
+        WeatherSpec::Builtin(name) => {
+            Box::new(BuiltinWeather::new(&name, flat_terrain).ok_or_else(|| {
                 Error::input(
                     plan.path.display(),
                     "weather.builtin",
@@ -61,8 +61,8 @@ pub fn load_weather(plan: &FlightPlan, override_files: &[PathBuf]) -> Result<Box
                         crate::weather::builtin::PROFILES.join(", ")
                     ),
                 )
-            },
-        )?),
+            })?)
+        }
         WeatherSpec::Sounding(path) => Box::new(Sounding::load(&path, flat_terrain)?),
         WeatherSpec::Grib(paths) => {
             let crop = CropRegion::around_launch(
@@ -183,7 +183,12 @@ pub fn profile_models(
                 .map(|s| s.terrain_m)
                 .unwrap_or(0.0);
             let air = weather
-                .air(t, l.latitude_deg, l.longitude_deg, l.altitude_m.unwrap_or(terrain))
+                .air(
+                    t,
+                    l.latitude_deg,
+                    l.longitude_deg,
+                    l.altitude_m.unwrap_or(terrain),
+                )
                 .map_err(|_| Error::input(plan.path.display(), "launch", "outside the weather"))?;
             let balloon = PhysicalBalloon::from_plan(plan, &air)?;
             let bc = match plan.descent {
@@ -280,8 +285,7 @@ impl Tally {
                 *c += 1;
             }
         }
-        if o
-            .entries
+        if o.entries
             .iter()
             .any(|e| kinds.get(e.zone) == Some(&ZoneKind::RestrictedAirspace))
         {
@@ -504,14 +508,24 @@ fn summarize(
         .iter()
         .filter(|o| o.status == FlightStatus::Landed)
         .collect();
-    let landings: Vec<(f64, f64)> = landed.iter().map(|o| (o.end.lat_deg, o.end.lon_deg)).collect();
-    let bursts: Vec<f64> = outcomes.iter().filter_map(|o| o.burst.map(|b| b.alt_m)).collect();
+    let landings: Vec<(f64, f64)> = landed
+        .iter()
+        .map(|o| (o.end.lat_deg, o.end.lon_deg))
+        .collect();
+    let bursts: Vec<f64> = outcomes
+        .iter()
+        .filter_map(|o| o.burst.map(|b| b.alt_m))
+        .collect();
     let times: Vec<f64> = landed
         .iter()
         .map(|o| o.end.time_unix_s - o.launch.time_unix_s)
         .collect();
     // All zones decided needs the largest of the per-zone projections.
-    let members_to_decide = decided.zones.iter().filter_map(|z| z.members_to_decide).max();
+    let members_to_decide = decided
+        .zones
+        .iter()
+        .filter_map(|z| z.members_to_decide)
+        .max();
     let info = weather.info();
     Ok(Summary {
         decision: decided.decision,
@@ -536,7 +550,11 @@ fn summarize(
         profile,
         inputs: Inputs {
             plan: plan.path.display().to_string(),
-            zones: zones.files.iter().map(|f| f.display().to_string()).collect(),
+            zones: zones
+                .files
+                .iter()
+                .map(|f| f.display().to_string())
+                .collect(),
             weather: info.files.clone(),
         },
         weather: info,

@@ -142,7 +142,11 @@ pub fn assess(opts: &AssessOptions, show_progress: bool) -> Result<AssessRun> {
     };
     let members = settings.members.unwrap_or(plan.members);
     if members == 0 {
-        return Err(Error::input("command line", "--members", "need at least 1 member"));
+        return Err(Error::input(
+            "command line",
+            "--members",
+            "need at least 1 member",
+        ));
     }
     if let Some(c) = settings.confidence
         && !(c > 0.5 && c < 1.0)
@@ -222,8 +226,8 @@ fn hash_input(role: &str, path: &Path) -> Result<FileHash> {
 }
 
 fn to_json<T: Serialize>(value: &T) -> Result<String> {
-    let mut s = serde_json::to_string_pretty(value)
-        .map_err(|e| Error::Internal(format!("JSON: {e}")))?;
+    let mut s =
+        serde_json::to_string_pretty(value).map_err(|e| Error::Internal(format!("JSON: {e}")))?;
     s.push('\n');
     Ok(s)
 }
@@ -301,7 +305,11 @@ fn report_data(
                 footprint: z.footprint.clone(),
             })
             .collect(),
-        nominal_path: a.nominal_track.iter().map(|p| sample(&p.point, t0)).collect(),
+        nominal_path: a
+            .nominal_track
+            .iter()
+            .map(|p| sample(&p.point, t0))
+            .collect(),
         sample_paths: a
             .outcomes
             .iter()
@@ -323,7 +331,11 @@ fn report_data(
                 time: rfc3339(o.end.time_unix_s),
             })
             .collect(),
-        burst_altitudes_m: a.outcomes.iter().filter_map(|o| o.burst.map(|b| b.alt_m)).collect(),
+        burst_altitudes_m: a
+            .outcomes
+            .iter()
+            .filter_map(|o| o.burst.map(|b| b.alt_m))
+            .collect(),
         flight_times_s: a
             .outcomes
             .iter()
@@ -343,35 +355,63 @@ fn assumptions(plan: &FlightPlan, s: &Summary) -> Vec<(String, String)> {
     let u = &plan.uncertainty;
     let mut v = vec![
         ("profile".to_string(), s.profile.clone()),
-        ("time step".to_string(), format!("{} s (RK4)", plan.flight.time_step_s)),
-        ("maximum flight time".to_string(), format!("{} s", plan.flight.max_duration_s)),
+        (
+            "time step".to_string(),
+            format!("{} s (RK4)", plan.flight.time_step_s),
+        ),
+        (
+            "maximum flight time".to_string(),
+            format!("{} s", plan.flight.max_duration_s),
+        ),
         (
             "thermal model".to_string(),
-            if plan.thermal_enabled { "on (paper eqs 4–13)" } else { "off (gas at ambient)" }
-                .to_string(),
+            if plan.thermal_enabled {
+                "on (paper eqs 4–13)"
+            } else {
+                "off (gas at ambient)"
+            }
+            .to_string(),
         ),
-        ("uncertainty".to_string(), if u.enabled { "on" } else { "off" }.to_string()),
+        (
+            "uncertainty".to_string(),
+            if u.enabled { "on" } else { "off" }.to_string(),
+        ),
     ];
     if u.enabled {
         v.extend([
             ("gas mass sd (relative)".to_string(), u.gas_mass.to_string()),
             ("Cd scale sd".to_string(), u.drag_scale.to_string()),
-            ("wind direction sd".to_string(), format!("{}°", u.wind_direction_deg)),
+            (
+                "wind direction sd".to_string(),
+                format!("{}°", u.wind_direction_deg),
+            ),
             ("wind speed factor sd".to_string(), u.wind_speed.to_string()),
             (
                 "burst diameter".to_string(),
                 format!("Weibull k = {}, scale 1.1212 × nominal", u.burst_shape),
             ),
-            ("ballistic coefficient sd".to_string(), u.ballistic_coefficient.to_string()),
-            ("launch time sd".to_string(), format!("{} s", u.launch_time_s)),
+            (
+                "ballistic coefficient sd".to_string(),
+                u.ballistic_coefficient.to_string(),
+            ),
+            (
+                "launch time sd".to_string(),
+                format!("{} s", u.launch_time_s),
+            ),
             (
                 "standard profile sds (ascent, burst, descent)".to_string(),
-                format!("{}, {}, {}", u.ascent_rate, u.burst_altitude, u.descent_rate),
+                format!(
+                    "{}, {}, {}",
+                    u.ascent_rate, u.burst_altitude, u.descent_rate
+                ),
             ),
         ]);
     }
     v.push(("confidence".to_string(), s.confidence.to_string()));
-    v.push(("default threshold".to_string(), plan.default_threshold.to_string()));
+    v.push((
+        "default threshold".to_string(),
+        plan.default_threshold.to_string(),
+    ));
     v.push(("seed".to_string(), s.seed.to_string()));
     v.push(("intervals".to_string(), assess::INTERVAL_NOTE.to_string()));
     v
@@ -381,14 +421,25 @@ fn assumptions(plan: &FlightPlan, s: &Summary) -> Vec<(String, String)> {
 pub fn summary_table(s: &Summary, out: &Path) -> String {
     use std::fmt::Write;
     let mut t = String::new();
-    let _ = writeln!(t, "habrisk {} — decision: {}", s.version, s.decision.as_str());
+    let _ = writeln!(
+        t,
+        "habrisk {} — decision: {}",
+        s.version,
+        s.decision.as_str()
+    );
     if let Some(w) = &s.warning {
         let _ = writeln!(t, "WARNING: {w}");
     }
     let _ = writeln!(
         t,
         "{} members ({} landed, {} left the weather, {} still aloft at the time limit), seed {}, confidence {}, one-sided level per zone {:.5}",
-        s.members, s.status.landed, s.status.left_coverage, s.status.max_time, s.seed, s.confidence, s.alpha_per_zone
+        s.members,
+        s.status.landed,
+        s.status.left_coverage,
+        s.status.max_time,
+        s.seed,
+        s.confidence,
+        s.alpha_per_zone
     );
     let _ = writeln!(
         t,
@@ -403,7 +454,10 @@ pub fn summary_table(s: &Summary, out: &Path) -> String {
             z.kind.as_str(),
             z.threshold,
             format!("{:.4} [{:.4}, {:.4}]", z.entry.p, z.entry.lo, z.entry.hi),
-            format!("{:.4} [{:.4}, {:.4}]", z.landing.p, z.landing.lo, z.landing.hi),
+            format!(
+                "{:.4} [{:.4}, {:.4}]",
+                z.landing.p, z.landing.lo, z.landing.hi
+            ),
             z.bound,
             z.decision.as_str()
         );
@@ -487,7 +541,10 @@ pub fn simulate(opts: &SimulateOptions) -> Result<SimulateRun> {
     let path: Vec<PathSample> = track.iter().map(|p| sample(&p.point, t0)).collect();
     let name = format!("habrisk nominal flight, launch {}", summary.launch.time);
     out.write("trajectory.kml", report::kml::trajectory_kml(&path, &name))?;
-    out.write("trajectory.geojson", report::geojson::trajectory_geojson(&path, &name))?;
+    out.write(
+        "trajectory.geojson",
+        report::geojson::trajectory_geojson(&path, &name),
+    )?;
     out.write("summary.json", &summary_json)?;
     let out_path = out.commit()?;
     let table = format!(
@@ -499,7 +556,10 @@ pub fn simulate(opts: &SimulateOptions) -> Result<SimulateRun> {
         summary
             .burst
             .as_ref()
-            .map_or("none".to_string(), |b| format!("{:.0} m at {}", b.alt, b.time)),
+            .map_or("none".to_string(), |b| format!(
+                "{:.0} m at {}",
+                b.alt, b.time
+            )),
         summary.landing.lat,
         summary.landing.lon,
         summary.landing.alt,

@@ -34,7 +34,14 @@ fn the_starter_plan_assesses_and_writes_every_contract_file() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("a");
     let o = habrisk(
-        &["assess", &starter(), "--members", "200", "--out", out.to_str().unwrap()],
+        &[
+            "assess",
+            &starter(),
+            "--members",
+            "200",
+            "--out",
+            out.to_str().unwrap(),
+        ],
         &repo(),
     );
     let code = o.status.code().unwrap();
@@ -62,11 +69,23 @@ fn the_starter_plan_assesses_and_writes_every_contract_file() {
     );
     assert_eq!(s["members"], 200);
     assert_eq!(s["seed"], 1);
-    assert_eq!(s["warning"], "synthetic weather — not valid for a flight decision");
+    assert_eq!(
+        s["warning"],
+        "synthetic weather — not valid for a flight decision"
+    );
     let zones = s["zones"].as_array().unwrap();
     assert!(zones.len() >= 8, "the shipped DC zones");
     for z in zones {
-        for key in ["id", "name", "kind", "threshold", "entry", "landing", "bound", "decision"] {
+        for key in [
+            "id",
+            "name",
+            "kind",
+            "threshold",
+            "entry",
+            "landing",
+            "bound",
+            "decision",
+        ] {
             assert!(!z[key].is_null(), "zone key {key}");
         }
         let e = &z["entry"];
@@ -103,10 +122,20 @@ fn results_are_byte_identical_for_any_thread_count() {
         assert!(o.status.code().unwrap() != 2, "{}", stderr(&o));
         outs.push(out);
     }
-    for f in ["summary.json", "zones.csv", "members.csv", "landings.geojson", "paths.kml", "report.pdf"] {
+    for f in [
+        "summary.json",
+        "zones.csv",
+        "members.csv",
+        "landings.geojson",
+        "paths.kml",
+        "report.pdf",
+    ] {
         let a = std::fs::read(outs[0].join(f)).unwrap();
         for o in &outs[1..] {
-            assert!(a == std::fs::read(o.join(f)).unwrap(), "{f} differs between thread counts");
+            assert!(
+                a == std::fs::read(o.join(f)).unwrap(),
+                "{f} differs between thread counts"
+            );
         }
     }
 }
@@ -118,14 +147,29 @@ fn an_existing_output_folder_is_refused_without_force() {
     std::fs::create_dir(&out).unwrap();
     std::fs::write(out.join("keep.txt"), "mine").unwrap();
     let o = habrisk(
-        &["assess", &starter(), "--members", "5", "--out", out.to_str().unwrap()],
+        &[
+            "assess",
+            &starter(),
+            "--members",
+            "5",
+            "--out",
+            out.to_str().unwrap(),
+        ],
         &repo(),
     );
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     assert!(stderr(&o).contains("--force"), "{}", stderr(&o));
     assert_eq!(read(&out.join("keep.txt")), "mine");
     let o = habrisk(
-        &["assess", &starter(), "--members", "5", "--force", "--out", out.to_str().unwrap()],
+        &[
+            "assess",
+            &starter(),
+            "--members",
+            "5",
+            "--force",
+            "--out",
+            out.to_str().unwrap(),
+        ],
         &repo(),
     );
     assert!(o.status.code().unwrap() != 2, "{}", stderr(&o));
@@ -138,7 +182,14 @@ fn bad_plan(text: &str) -> (i32, String) {
     std::fs::write(&plan, text).unwrap();
     let out = dir.path().join("out");
     let o = habrisk(
-        &["assess", plan.to_str().unwrap(), "--members", "5", "--out", out.to_str().unwrap()],
+        &[
+            "assess",
+            plan.to_str().unwrap(),
+            "--members",
+            "5",
+            "--out",
+            out.to_str().unwrap(),
+        ],
         &repo(),
     );
     assert!(!out.exists(), "nothing is written for a bad plan");
@@ -149,12 +200,27 @@ fn bad_plan(text: &str) -> (i32, String) {
 fn bad_plans_exit_2_naming_the_file_and_key() {
     let good = read(&repo().join("templates/flight.toml"));
     let cases = [
-        (good.replace("latitude = 39.657178", "latitude = 95.0"), "launch.latitude"),
+        (
+            good.replace("latitude = 39.657178", "latitude = 95.0"),
+            "launch.latitude",
+        ),
         (good.replace("mass = 7.77", "mass = -1.0"), "payload.mass"),
-        (good.replace("members = 2000", "members = 0"), "ensemble.members"),
-        (good.replace("[thermal]", "[thermal]\nenabeld = true"), "enabeld"),
-        (good.replace("type = \"k3000\"", "type = \"k99999\""), "balloon.type"),
-        (good.replace("gas_mass = 2.657", "gas_mass = 0.01"), "free lift"),
+        (
+            good.replace("members = 2000", "members = 0"),
+            "ensemble.members",
+        ),
+        (
+            good.replace("[thermal]", "[thermal]\nenabeld = true"),
+            "enabeld",
+        ),
+        (
+            good.replace("type = \"k3000\"", "type = \"k99999\""),
+            "balloon.type",
+        ),
+        (
+            good.replace("gas_mass = 2.657", "gas_mass = 0.01"),
+            "free lift",
+        ),
         (
             good.replace("time = \"2026-05-02T14:00:00Z\"", "time = \"yesterday\""),
             "launch.time",
@@ -173,7 +239,10 @@ fn bad_plans_exit_2_naming_the_file_and_key() {
 fn simulate_writes_the_trajectory_contract() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("s");
-    let o = habrisk(&["simulate", &starter(), "--out", out.to_str().unwrap()], &repo());
+    let o = habrisk(
+        &["simulate", &starter(), "--out", out.to_str().unwrap()],
+        &repo(),
+    );
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let csv = read(&out.join("trajectory.csv"));
     assert!(csv.starts_with(

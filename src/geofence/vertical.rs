@@ -338,8 +338,7 @@ mod tests {
         assert!(band_interval(&lo, &hi, &pt(1000.0, 9e4, 0.0), &pt(1000.0, 9e4, 0.0)).is_empty());
         let hi_incl = VerticalLimit::new(LimitRef::Msl, 1000.0, LimitUnit::M, true);
         assert!(
-            !band_interval(&lo, &hi_incl, &pt(1000.0, 9e4, 0.0), &pt(1000.0, 9e4, 0.0))
-                .is_empty()
+            !band_interval(&lo, &hi_incl, &pt(1000.0, 9e4, 0.0), &pt(1000.0, 9e4, 0.0)).is_empty()
         );
         // Touching from above at one point: empty when exclusive.
         assert!(band_interval(&lo, &hi, &pt(1000.0, 9e4, 0.0), &pt(2000.0, 8e4, 0.0)).is_empty());
