@@ -103,8 +103,28 @@ fn bench_weather(c: &mut Criterion) {
         })
         .collect();
     assert!(pts.iter().all(|p| w.air(p.0, p.1, p.2, p.3).is_ok()));
+    // A flight's pattern: consecutive queries along a 3 h path (2 s RK4 steps, 5 m/s up then
+    // down, drifting with a 20 m/s wind), so the columns in use stay in cache.
+    let mut path = Vec::new();
+    let (mut lat, mut lon, mut alt): (f64, f64, f64) = (39.0, -77.0, 100.0);
+    for k in 0..5_400 {
+        let t = t0 + 3_600.0 + 2.0 * k as f64;
+        alt += if k < 3_000 { 10.0 } else { -10.0 };
+        lat += 2.0 * 5.0 / 111_195.0;
+        lon += 2.0 * 20.0 / (111_195.0 * 39f64.to_radians().cos());
+        path.push((t, lat, lon, alt.max(100.0)));
+    }
+    assert!(path.iter().all(|p| w.air(p.0, p.1, p.2, p.3).is_ok()));
+    let mut k = 0usize;
+    c.bench_function("weather air() along a flight path (31 levels)", |b| {
+        b.iter(|| {
+            k = if k + 1 == path.len() { 0 } else { k + 1 };
+            let p = path[k];
+            black_box(w.air(black_box(p.0), p.1, p.2, p.3))
+        })
+    });
     let mut i = 0usize;
-    c.bench_function("weather air() one interpolation (31 levels)", |b| {
+    c.bench_function("weather air() random points, cache-cold (31 levels)", |b| {
         b.iter(|| {
             i = (i + 1) & 1023;
             let p = pts[i];

@@ -321,7 +321,7 @@ impl Cube {
     }
 
     /// Trilinear weights of the 8 columns around (t, lat, lon); `None` outside the cube.
-    #[inline]
+    #[inline(always)]
     fn locate(&self, t: f64, lat: f64, lon: f64) -> Option<Corners> {
         let a = &self.axes;
         // Latitude.
@@ -333,7 +333,16 @@ impl Cube {
         let i = (y.max(0.0) as usize).min(a.nlat - 2);
         let fy = (y - i as f64).clamp(0.0, 1.0);
         // Longitude, measured eastwards from the west edge.
-        let x = (lon - a.lon0_deg).rem_euclid(360.0) / a.dlon_deg;
+        // lon and lon0 are both in −180..180 (callers normalise), so one wrap suffices; fall
+        // back to rem_euclid for anything else.
+        let mut dx = lon - a.lon0_deg;
+        if dx < 0.0 {
+            dx += 360.0;
+        }
+        if !(0.0..360.0).contains(&dx) {
+            dx = dx.rem_euclid(360.0);
+        }
+        let x = dx / a.dlon_deg;
         let (j0, j1, fx) = if a.lon_wraps {
             let j = (x as usize).min(a.nlon - 1);
             (j, (j + 1) % a.nlon, (x - j as f64).clamp(0.0, 1.0))
@@ -401,15 +410,39 @@ impl Cube {
         })
     }
 
-    /// The weighted value of field `f` at level `k` over the 8 columns.
+    /// The 8 columns of a location as slices (each `levels × 4` values).
     #[inline(always)]
-    fn mix(&self, c: &Corners, k: usize, f: usize) -> f64 {
-        let off = k * NF + f;
+    fn columns_of<'a>(&'a self, c: &Corners) -> Option<[&'a [f32]; 8]> {
+        let len = self.levels_pa.len() * NF;
         let d = &self.data;
+        let col = |n: usize| d.get(c.base[n]..c.base[n] + len);
+        Some([col(0)?, col(1)?, col(2)?, col(3)?, col(4)?, col(5)?, col(6)?, col(7)?])
+    }
+
+    /// The weighted geometric height at level `k` over the 8 columns.
+    #[inline(always)]
+    fn mix_z(cols: &[&[f32]; 8], w: &[f64; 8], k: usize) -> f64 {
+        let i = k * NF;
         let mut s = 0.0;
         for n in 0..8 {
-            // Offsets come from `locate`, inside `data` by construction.
-            s += c.w[n] * f64::from(d.get(c.base[n] + off).copied().unwrap_or(f32::NAN));
+            s += w[n] * f64::from(cols[n].get(i).copied().unwrap_or(f32::NAN));
+        }
+        s
+    }
+
+    /// The weighted (z, u, v, T) at level `k` over the 8 columns (one cache line per column).
+    #[inline(always)]
+    fn mix4(cols: &[&[f32]; 8], w: &[f64; 8], k: usize) -> [f64; 4] {
+        let i = k * NF;
+        let mut s = [0.0f64; 4];
+        for n in 0..8 {
+            if let Some(v) = cols[n].get(i..i + NF) {
+                for f in 0..NF {
+                    s[f] += w[n] * f64::from(v[f]);
+                }
+            } else {
+                return [f64::NAN; 4];
+            }
         }
         s
     }
@@ -418,53 +451,49 @@ impl Cube {
     #[inline]
     pub fn air_at(&self, t: f64, lat: f64, lon: f64, alt_m: f64) -> Result<CubeAir, OutOfCoverage> {
         let c = self.locate(t, lat, lon).ok_or(OutOfCoverage)?;
+        let cols = self.columns_of(&c).ok_or(OutOfCoverage)?;
+        let w = &c.w;
         let nlev = self.levels_pa.len();
-        let h_top = self.mix(&c, nlev - 1, 0);
+        let h_top = Self::mix_z(&cols, w, nlev - 1);
         // NaN altitude fails every comparison and ends here too.
         if !(alt_m <= h_top) {
             return Err(OutOfCoverage);
         }
-        let h0 = self.mix(&c, 0, 0);
+        let h0 = Self::mix_z(&cols, w, 0);
         if alt_m < h0 {
             if alt_m < h0 - BELOW_LOWEST_MARGIN_M {
                 return Err(OutOfCoverage);
             }
             // Below the lowest level: wind held, standard lapse rate, barometric formula
             // p = p₀ (T/T₀)^(g/(R L)) (USSA 1976 eq 33a with L = −6.5 K/km).
-            let t0 = self.mix(&c, 0, 3);
+            let [_, u, v, t0] = Self::mix4(&cols, w, 0);
             let t = t0 + LAPSE_BELOW_K_PER_M * (h0 - alt_m);
             let p = self.levels_pa[0] * (t / t0).powf(G0 / (R_AIR * LAPSE_BELOW_K_PER_M));
             return Ok(CubeAir {
-                u_mps: self.mix(&c, 0, 1),
-                v_mps: self.mix(&c, 0, 2),
+                u_mps: u,
+                v_mps: v,
                 temperature_k: t,
                 pressure_pa: p,
             });
         }
         // Binary search for the bracketing levels: h(lo) ≤ alt ≤ h(hi), hi = lo + 1.
         let (mut lo, mut hi) = (0usize, nlev - 1);
-        let (mut h_lo, mut h_hi) = (h0, h_top);
         while hi - lo > 1 {
             let mid = (lo + hi) / 2;
-            let h = self.mix(&c, mid, 0);
-            if h <= alt_m {
+            if Self::mix_z(&cols, w, mid) <= alt_m {
                 lo = mid;
-                h_lo = h;
             } else {
                 hi = mid;
-                h_hi = h;
             }
         }
-        let f = (alt_m - h_lo) / (h_hi - h_lo);
-        let lerp = |fld: usize| {
-            let a = self.mix(&c, lo, fld);
-            a + f * (self.mix(&c, hi, fld) - a)
-        };
+        let a = Self::mix4(&cols, w, lo);
+        let b = Self::mix4(&cols, w, hi);
+        let f = (alt_m - a[0]) / (b[0] - a[0]);
         let ln_p = self.ln_p[lo] + f * (self.ln_p[hi] - self.ln_p[lo]);
         Ok(CubeAir {
-            u_mps: lerp(1),
-            v_mps: lerp(2),
-            temperature_k: lerp(3),
+            u_mps: a[1] + f * (b[1] - a[1]),
+            v_mps: a[2] + f * (b[2] - a[2]),
+            temperature_k: a[3] + f * (b[3] - a[3]),
             pressure_pa: ln_p.exp(),
         })
     }

@@ -37,7 +37,7 @@ use chrono::{DateTime, TimeZone, Utc};
 use grib::def::grib2::GridDefinitionTemplate;
 
 use super::cube::{CropRegion, Cube, CubeAxes, SurfaceSeries, wrap_lon};
-use super::{AirState, ColumnGrid, Coverage, OutOfCoverage, SurfaceState, Weather, WeatherInfo};
+use super::{AirState, ColumnGrid, OutOfCoverage, SurfaceState, Weather, WeatherInfo};
 use crate::atmosphere::{R_AIR, geometric_from_geopotential, pressure_altitude_m};
 use crate::error::{Error, Result};
 
@@ -1686,7 +1686,6 @@ pub fn weather_info(paths: &[PathBuf]) -> Result<String> {
             }
         }
     }
-    let _ = Coverage::GLOBAL;
     Ok(out)
 }
 
