@@ -158,7 +158,14 @@ pub struct Cube {
     terrain_m: Vec<f32>,
     albedo: Option<SurfaceSeries>,
     ground_temperature: Option<SurfaceSeries>,
+    /// First guess of the lower bracketing level per altitude bin of [`GUESS_BIN_M`] from
+    /// [`GUESS_BASE_M`], from the cube's mean level heights; the search then walks from it.
+    guess: Vec<u8>,
 }
+
+/// Altitude bins of the level guess table, m.
+const GUESS_BIN_M: f64 = 250.0;
+const GUESS_BASE_M: f64 = -2_000.0;
 
 /// What the interpolation returns, in SI units.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -246,7 +253,27 @@ impl Cube {
                 }
             }
         }
+        if nlev > 255 {
+            return Err(format!("{nlev} isobaric levels: at most 255 are supported"));
+        }
         let ln_p = levels_pa.iter().map(|p| p.ln()).collect();
+        let mut mean_z = vec![0.0f64; nlev];
+        for col in data.chunks_exact(nlev * NF) {
+            for (k, m) in mean_z.iter_mut().enumerate() {
+                *m += f64::from(col[k * NF]);
+            }
+        }
+        let n_cols_f = (data.len() / (nlev * NF)) as f64;
+        mean_z.iter_mut().for_each(|m| *m /= n_cols_f);
+        let top = mean_z[nlev - 1];
+        let n_bins = ((top - GUESS_BASE_M) / GUESS_BIN_M).ceil().max(1.0) as usize + 1;
+        let guess = (0..n_bins)
+            .map(|b| {
+                let alt = GUESS_BASE_M + b as f64 * GUESS_BIN_M;
+                let above = mean_z.iter().filter(|z| **z <= alt).count();
+                above.saturating_sub(1).min(nlev - 2) as u8
+            })
+            .collect();
         Ok(Cube {
             axes,
             times_unix_s,
@@ -256,6 +283,7 @@ impl Cube {
             terrain_m,
             albedo,
             ground_temperature,
+            guess,
         })
     }
 
@@ -447,45 +475,71 @@ impl Cube {
         s
     }
 
+    /// Below the lowest level (interpolated height `h0`): wind held, standard lapse rate,
+    /// barometric formula p = p₀ (T/T₀)^(g/(R L)) (USSA 1976 eq 33a with L = −6.5 K/km), down to
+    /// [`BELOW_LOWEST_MARGIN_M`] under the level.
+    #[inline(never)]
+    fn below_lowest(
+        &self,
+        cols: &[&[f32]; 8],
+        w: &[f64; 8],
+        h0: f64,
+        alt_m: f64,
+    ) -> Result<CubeAir, OutOfCoverage> {
+        if alt_m < h0 - BELOW_LOWEST_MARGIN_M {
+            return Err(OutOfCoverage);
+        }
+        let [_, u, v, t0] = Self::mix4(cols, w, 0);
+        let t = t0 + LAPSE_BELOW_K_PER_M * (h0 - alt_m);
+        let p = self.levels_pa[0] * (t / t0).powf(G0 / (R_AIR * LAPSE_BELOW_K_PER_M));
+        Ok(CubeAir {
+            u_mps: u,
+            v_mps: v,
+            temperature_k: t,
+            pressure_pa: p,
+        })
+    }
+
     /// The air at (Unix time, lat, lon, geometric altitude m MSL).
     #[inline]
     pub fn air_at(&self, t: f64, lat: f64, lon: f64, alt_m: f64) -> Result<CubeAir, OutOfCoverage> {
+        if !alt_m.is_finite() {
+            return Err(OutOfCoverage);
+        }
         let c = self.locate(t, lat, lon).ok_or(OutOfCoverage)?;
         let cols = self.columns_of(&c).ok_or(OutOfCoverage)?;
         let w = &c.w;
         let nlev = self.levels_pa.len();
-        let h_top = Self::mix_z(&cols, w, nlev - 1);
-        // NaN altitude fails every comparison and ends here too.
-        if !(alt_m <= h_top) {
-            return Err(OutOfCoverage);
+        // Start from the table's guess and walk to the bracket h(lo) ≤ alt ≤ h(lo + 1): the
+        // interpolated heights increase with level (checked on load), so this finds the same
+        // pair as a full search, usually with two height evaluations.
+        let bin = ((alt_m - GUESS_BASE_M) / GUESS_BIN_M).max(0.0) as usize;
+        let mut lo = usize::from(
+            self.guess
+                .get(bin)
+                .or(self.guess.last())
+                .copied()
+                .unwrap_or(0),
+        )
+        .min(nlev - 2);
+        let mut h_lo = Self::mix_z(&cols, w, lo);
+        while h_lo > alt_m {
+            if lo == 0 {
+                return self.below_lowest(&cols, w, h_lo, alt_m);
+            }
+            lo -= 1;
+            h_lo = Self::mix_z(&cols, w, lo);
         }
-        let h0 = Self::mix_z(&cols, w, 0);
-        if alt_m < h0 {
-            if alt_m < h0 - BELOW_LOWEST_MARGIN_M {
+        let mut h_hi = Self::mix_z(&cols, w, lo + 1);
+        while alt_m > h_hi {
+            if lo + 2 >= nlev {
+                // Above the top level.
                 return Err(OutOfCoverage);
             }
-            // Below the lowest level: wind held, standard lapse rate, barometric formula
-            // p = p₀ (T/T₀)^(g/(R L)) (USSA 1976 eq 33a with L = −6.5 K/km).
-            let [_, u, v, t0] = Self::mix4(&cols, w, 0);
-            let t = t0 + LAPSE_BELOW_K_PER_M * (h0 - alt_m);
-            let p = self.levels_pa[0] * (t / t0).powf(G0 / (R_AIR * LAPSE_BELOW_K_PER_M));
-            return Ok(CubeAir {
-                u_mps: u,
-                v_mps: v,
-                temperature_k: t,
-                pressure_pa: p,
-            });
+            lo += 1;
+            h_hi = Self::mix_z(&cols, w, lo + 1);
         }
-        // Binary search for the bracketing levels: h(lo) ≤ alt ≤ h(hi), hi = lo + 1.
-        let (mut lo, mut hi) = (0usize, nlev - 1);
-        while hi - lo > 1 {
-            let mid = (lo + hi) / 2;
-            if Self::mix_z(&cols, w, mid) <= alt_m {
-                lo = mid;
-            } else {
-                hi = mid;
-            }
-        }
+        let hi = lo + 1;
         let a = Self::mix4(&cols, w, lo);
         let b = Self::mix4(&cols, w, hi);
         let f = (alt_m - a[0]) / (b[0] - a[0]);
@@ -639,5 +693,50 @@ mod tests {
         assert_eq!((polar.lon_min_deg, polar.lon_max_deg), (-180.0, 180.0));
         let dateline = CropRegion::around_launch(0.0, 179.0, 0.0, 3600.0);
         assert!(dateline.lon_min_deg > dateline.lon_max_deg);
+    }
+
+    /// The guessed-and-walked bracket equals a full linear scan even where the columns' heights
+    /// differ by several levels from the cube's mean.
+    #[test]
+    fn level_search_matches_a_full_scan() {
+        let axes = CubeAxes {
+            lat0_deg: 0.0,
+            dlat_deg: 1.0,
+            nlat: 2,
+            lon0_deg: 0.0,
+            dlon_deg: 1.0,
+            nlon: 2,
+            lon_wraps: false,
+        };
+        let nlev = 20;
+        let levels: Vec<f64> = (0..nlev).map(|k| 100_000.0 * 0.8f64.powi(k)).collect();
+        let mut data = Vec::new();
+        for i in 0..2 {
+            for j in 0..2 {
+                for k in 0..nlev {
+                    let z = 1000.0 * k as f32 + 6000.0 * (i * 2 + j) as f32;
+                    data.extend([z, k as f32, (i + j) as f32, 250.0 + k as f32]);
+                }
+            }
+        }
+        let c = Cube::new(axes, vec![0.0], levels, data, vec![0.0; 4], None, None).unwrap();
+        for n in 0..2000 {
+            let (lat, lon) = ((n % 37) as f64 / 36.0, (n % 41) as f64 / 40.0);
+            let alt = -900.0 + 37.0 * n as f64;
+            let got = c.air_at(0.0, lat, lon, alt);
+            let corners = c.locate(0.0, lat, lon).unwrap();
+            let cols = c.columns_of(&corners).unwrap();
+            let hz: Vec<f64> = (0..nlev as usize).map(|k| Cube::mix_z(&cols, &corners.w, k)).collect();
+            match hz.windows(2).position(|p| p[0] <= alt && alt <= p[1]) {
+                Some(k) => {
+                    let f = (alt - hz[k]) / (hz[k + 1] - hz[k]);
+                    let want = k as f64 + f;
+                    let a = got.unwrap();
+                    assert!((a.u_mps - want).abs() < 1e-9, "{lat} {lon} {alt}: {} vs {want}", a.u_mps);
+                }
+                None if alt > hz[nlev as usize - 1] => assert!(got.is_err()),
+                None => assert!(got.is_ok() == (alt >= hz[0] - BELOW_LOWEST_MARGIN_M)),
+            }
+        }
     }
 }
