@@ -382,7 +382,7 @@ impl Cube {
             } else {
                 x
             };
-            if !(x <= xmax + 1e-9) {
+            if x.is_nan() || x > xmax + 1e-9 {
                 return None;
             }
             let j = (x as usize).min(a.nlon - 2);
@@ -444,7 +444,16 @@ impl Cube {
         let len = self.levels_pa.len() * NF;
         let d = &self.data;
         let col = |n: usize| d.get(c.base[n]..c.base[n] + len);
-        Some([col(0)?, col(1)?, col(2)?, col(3)?, col(4)?, col(5)?, col(6)?, col(7)?])
+        Some([
+            col(0)?,
+            col(1)?,
+            col(2)?,
+            col(3)?,
+            col(4)?,
+            col(5)?,
+            col(6)?,
+            col(7)?,
+        ])
     }
 
     /// The weighted geometric height at level `k` over the 8 columns.
@@ -726,13 +735,19 @@ mod tests {
             let got = c.air_at(0.0, lat, lon, alt);
             let corners = c.locate(0.0, lat, lon).unwrap();
             let cols = c.columns_of(&corners).unwrap();
-            let hz: Vec<f64> = (0..nlev as usize).map(|k| Cube::mix_z(&cols, &corners.w, k)).collect();
+            let hz: Vec<f64> = (0..nlev as usize)
+                .map(|k| Cube::mix_z(&cols, &corners.w, k))
+                .collect();
             match hz.windows(2).position(|p| p[0] <= alt && alt <= p[1]) {
                 Some(k) => {
                     let f = (alt - hz[k]) / (hz[k + 1] - hz[k]);
                     let want = k as f64 + f;
                     let a = got.unwrap();
-                    assert!((a.u_mps - want).abs() < 1e-9, "{lat} {lon} {alt}: {} vs {want}", a.u_mps);
+                    assert!(
+                        (a.u_mps - want).abs() < 1e-9,
+                        "{lat} {lon} {alt}: {} vs {want}",
+                        a.u_mps
+                    );
                 }
                 None if alt > hz[nlev as usize - 1] => assert!(got.is_err()),
                 None => assert!(got.is_ok() == (alt >= hz[0] - BELOW_LOWEST_MARGIN_M)),

@@ -1070,8 +1070,7 @@ fn decode(scan: &FileScan, file: &mut File, sub: usize, n_points: usize) -> Resu
             let prev = scan
                 .fields
                 .iter()
-                .filter(|f| f.message == meta.message && f.sub < sub && f.bitmap_indicator == 0)
-                .next_back()
+                .rfind(|f| f.message == meta.message && f.sub < sub && f.bitmap_indicator == 0)
                 .ok_or_else(|| {
                     Error::input(
                         &name,
