@@ -9,8 +9,9 @@
 //! 1. linear in latitude, longitude and time: the 8 surrounding grid columns get trilinear
 //!    weights;
 //! 2. vertically, the level heights are interpolated with those weights and the two levels whose
-//!    interpolated geometric heights bracket the altitude are found (binary search: the heights of
-//!    a column increase with level, checked on load, so their weighted mean does too);
+//!    interpolated geometric heights bracket the altitude are found (the heights of a column
+//!    increase with level, checked on load, so their weighted mean does too; the search starts at
+//!    a guess from the cube's mean level heights and walks to the bracket);
 //! 3. wind and temperature are linear in height between the two levels, pressure log-linear
 //!    (exponential in height, ln p linear), density from the ideal gas law ρ = p/(R T).
 //!

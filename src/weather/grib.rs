@@ -1423,7 +1423,7 @@ pub fn load_gfs(
     .map_err(|e| Error::input(&all, "isobaric fields", e))?;
     let cov = cube.coverage();
     let description = format!(
-        "GFS run {}, {}, {} isobaric levels {}–{} hPa, {} valid times {} to {}, cropped to lat {} to \
+        "GFS run {}, {}, {} isobaric levels {}–{} hPa, {} valid times {} to {}, covering lat {} to \
          {}, lon {} to {}{}{}",
         asm.run.to_rfc3339(),
         g.describe(),
