@@ -9,8 +9,9 @@
 //! 1. linear in latitude, longitude and time: the 8 surrounding grid columns get trilinear
 //!    weights;
 //! 2. vertically, the level heights are interpolated with those weights and the two levels whose
-//!    interpolated geometric heights bracket the altitude are found (binary search: the heights of
-//!    a column increase with level, checked on load, so their weighted mean does too);
+//!    interpolated geometric heights bracket the altitude are found (the heights of a column
+//!    increase with level, checked on load, so their weighted mean does too; the search starts at
+//!    a guess from the cube's mean level heights and walks to the bracket);
 //! 3. wind and temperature are linear in height between the two levels, pressure log-linear
 //!    (exponential in height, ln p linear), density from the ideal gas law ρ = p/(R T).
 //!
@@ -158,7 +159,14 @@ pub struct Cube {
     terrain_m: Vec<f32>,
     albedo: Option<SurfaceSeries>,
     ground_temperature: Option<SurfaceSeries>,
+    /// First guess of the lower bracketing level per altitude bin of [`GUESS_BIN_M`] from
+    /// [`GUESS_BASE_M`], from the cube's mean level heights; the search then walks from it.
+    guess: Vec<u8>,
 }
+
+/// Altitude bins of the level guess table, m.
+const GUESS_BIN_M: f64 = 250.0;
+const GUESS_BASE_M: f64 = -2_000.0;
 
 /// What the interpolation returns, in SI units.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -246,7 +254,27 @@ impl Cube {
                 }
             }
         }
+        if nlev > 255 {
+            return Err(format!("{nlev} isobaric levels: at most 255 are supported"));
+        }
         let ln_p = levels_pa.iter().map(|p| p.ln()).collect();
+        let mut mean_z = vec![0.0f64; nlev];
+        for col in data.chunks_exact(nlev * NF) {
+            for (k, m) in mean_z.iter_mut().enumerate() {
+                *m += f64::from(col[k * NF]);
+            }
+        }
+        let n_cols_f = (data.len() / (nlev * NF)) as f64;
+        mean_z.iter_mut().for_each(|m| *m /= n_cols_f);
+        let top = mean_z[nlev - 1];
+        let n_bins = ((top - GUESS_BASE_M) / GUESS_BIN_M).ceil().max(1.0) as usize + 1;
+        let guess = (0..n_bins)
+            .map(|b| {
+                let alt = GUESS_BASE_M + b as f64 * GUESS_BIN_M;
+                let above = mean_z.iter().filter(|z| **z <= alt).count();
+                above.saturating_sub(1).min(nlev - 2) as u8
+            })
+            .collect();
         Ok(Cube {
             axes,
             times_unix_s,
@@ -256,6 +284,7 @@ impl Cube {
             terrain_m,
             albedo,
             ground_temperature,
+            guess,
         })
     }
 
@@ -321,7 +350,7 @@ impl Cube {
     }
 
     /// Trilinear weights of the 8 columns around (t, lat, lon); `None` outside the cube.
-    #[inline]
+    #[inline(always)]
     fn locate(&self, t: f64, lat: f64, lon: f64) -> Option<Corners> {
         let a = &self.axes;
         // Latitude.
@@ -333,7 +362,16 @@ impl Cube {
         let i = (y.max(0.0) as usize).min(a.nlat - 2);
         let fy = (y - i as f64).clamp(0.0, 1.0);
         // Longitude, measured eastwards from the west edge.
-        let x = (lon - a.lon0_deg).rem_euclid(360.0) / a.dlon_deg;
+        // lon and lon0 are both in −180..180 (callers normalise), so one wrap suffices; fall
+        // back to rem_euclid for anything else.
+        let mut dx = lon - a.lon0_deg;
+        if dx < 0.0 {
+            dx += 360.0;
+        }
+        if !(0.0..360.0).contains(&dx) {
+            dx = dx.rem_euclid(360.0);
+        }
+        let x = dx / a.dlon_deg;
         let (j0, j1, fx) = if a.lon_wraps {
             let j = (x as usize).min(a.nlon - 1);
             (j, (j + 1) % a.nlon, (x - j as f64).clamp(0.0, 1.0))
@@ -345,7 +383,7 @@ impl Cube {
             } else {
                 x
             };
-            if !(x <= xmax + 1e-9) {
+            if x.is_nan() || x > xmax + 1e-9 {
                 return None;
             }
             let j = (x as usize).min(a.nlon - 2);
@@ -401,70 +439,125 @@ impl Cube {
         })
     }
 
-    /// The weighted value of field `f` at level `k` over the 8 columns.
+    /// The 8 columns of a location as slices (each `levels × 4` values).
     #[inline(always)]
-    fn mix(&self, c: &Corners, k: usize, f: usize) -> f64 {
-        let off = k * NF + f;
+    fn columns_of<'a>(&'a self, c: &Corners) -> Option<[&'a [f32]; 8]> {
+        let len = self.levels_pa.len() * NF;
         let d = &self.data;
+        let col = |n: usize| d.get(c.base[n]..c.base[n] + len);
+        Some([
+            col(0)?,
+            col(1)?,
+            col(2)?,
+            col(3)?,
+            col(4)?,
+            col(5)?,
+            col(6)?,
+            col(7)?,
+        ])
+    }
+
+    /// The weighted geometric height at level `k` over the 8 columns.
+    #[inline(always)]
+    fn mix_z(cols: &[&[f32]; 8], w: &[f64; 8], k: usize) -> f64 {
+        let i = k * NF;
         let mut s = 0.0;
         for n in 0..8 {
-            // Offsets come from `locate`, inside `data` by construction.
-            s += c.w[n] * f64::from(d.get(c.base[n] + off).copied().unwrap_or(f32::NAN));
+            s += w[n] * f64::from(cols[n].get(i).copied().unwrap_or(f32::NAN));
         }
         s
+    }
+
+    /// The weighted (z, u, v, T) at level `k` over the 8 columns (one cache line per column).
+    #[inline(always)]
+    fn mix4(cols: &[&[f32]; 8], w: &[f64; 8], k: usize) -> [f64; 4] {
+        let i = k * NF;
+        let mut s = [0.0f64; 4];
+        for n in 0..8 {
+            if let Some(v) = cols[n].get(i..i + NF) {
+                for f in 0..NF {
+                    s[f] += w[n] * f64::from(v[f]);
+                }
+            } else {
+                return [f64::NAN; 4];
+            }
+        }
+        s
+    }
+
+    /// Below the lowest level (interpolated height `h0`): wind held, standard lapse rate,
+    /// barometric formula p = p₀ (T/T₀)^(g/(R L)) (USSA 1976 eq 33a with L = −6.5 K/km), down to
+    /// [`BELOW_LOWEST_MARGIN_M`] under the level.
+    #[inline(never)]
+    fn below_lowest(
+        &self,
+        cols: &[&[f32]; 8],
+        w: &[f64; 8],
+        h0: f64,
+        alt_m: f64,
+    ) -> Result<CubeAir, OutOfCoverage> {
+        if alt_m < h0 - BELOW_LOWEST_MARGIN_M {
+            return Err(OutOfCoverage);
+        }
+        let [_, u, v, t0] = Self::mix4(cols, w, 0);
+        let t = t0 + LAPSE_BELOW_K_PER_M * (h0 - alt_m);
+        let p = self.levels_pa[0] * (t / t0).powf(G0 / (R_AIR * LAPSE_BELOW_K_PER_M));
+        Ok(CubeAir {
+            u_mps: u,
+            v_mps: v,
+            temperature_k: t,
+            pressure_pa: p,
+        })
     }
 
     /// The air at (Unix time, lat, lon, geometric altitude m MSL).
     #[inline]
     pub fn air_at(&self, t: f64, lat: f64, lon: f64, alt_m: f64) -> Result<CubeAir, OutOfCoverage> {
-        let c = self.locate(t, lat, lon).ok_or(OutOfCoverage)?;
-        let nlev = self.levels_pa.len();
-        let h_top = self.mix(&c, nlev - 1, 0);
-        // NaN altitude fails every comparison and ends here too.
-        if !(alt_m <= h_top) {
+        if !alt_m.is_finite() {
             return Err(OutOfCoverage);
         }
-        let h0 = self.mix(&c, 0, 0);
-        if alt_m < h0 {
-            if alt_m < h0 - BELOW_LOWEST_MARGIN_M {
+        let c = self.locate(t, lat, lon).ok_or(OutOfCoverage)?;
+        let cols = self.columns_of(&c).ok_or(OutOfCoverage)?;
+        let w = &c.w;
+        let nlev = self.levels_pa.len();
+        // Start from the table's guess and walk to the bracket h(lo) ≤ alt ≤ h(lo + 1): the
+        // interpolated heights increase with level (checked on load), so this finds the same
+        // pair as a full search, usually with two height evaluations.
+        let bin = ((alt_m - GUESS_BASE_M) / GUESS_BIN_M).max(0.0) as usize;
+        let mut lo = usize::from(
+            self.guess
+                .get(bin)
+                .or(self.guess.last())
+                .copied()
+                .unwrap_or(0),
+        )
+        .min(nlev - 2);
+        let mut h_lo = Self::mix_z(&cols, w, lo);
+        while h_lo > alt_m {
+            if lo == 0 {
+                return self.below_lowest(&cols, w, h_lo, alt_m);
+            }
+            lo -= 1;
+            h_lo = Self::mix_z(&cols, w, lo);
+        }
+        let mut h_hi = Self::mix_z(&cols, w, lo + 1);
+        while alt_m > h_hi {
+            if lo + 2 >= nlev {
+                // Above the top level.
                 return Err(OutOfCoverage);
             }
-            // Below the lowest level: wind held, standard lapse rate, barometric formula
-            // p = p₀ (T/T₀)^(g/(R L)) (USSA 1976 eq 33a with L = −6.5 K/km).
-            let t0 = self.mix(&c, 0, 3);
-            let t = t0 + LAPSE_BELOW_K_PER_M * (h0 - alt_m);
-            let p = self.levels_pa[0] * (t / t0).powf(G0 / (R_AIR * LAPSE_BELOW_K_PER_M));
-            return Ok(CubeAir {
-                u_mps: self.mix(&c, 0, 1),
-                v_mps: self.mix(&c, 0, 2),
-                temperature_k: t,
-                pressure_pa: p,
-            });
+            lo += 1;
+            h_hi = Self::mix_z(&cols, w, lo + 1);
         }
-        // Binary search for the bracketing levels: h(lo) ≤ alt ≤ h(hi), hi = lo + 1.
-        let (mut lo, mut hi) = (0usize, nlev - 1);
-        let (mut h_lo, mut h_hi) = (h0, h_top);
-        while hi - lo > 1 {
-            let mid = (lo + hi) / 2;
-            let h = self.mix(&c, mid, 0);
-            if h <= alt_m {
-                lo = mid;
-                h_lo = h;
-            } else {
-                hi = mid;
-                h_hi = h;
-            }
-        }
-        let f = (alt_m - h_lo) / (h_hi - h_lo);
-        let lerp = |fld: usize| {
-            let a = self.mix(&c, lo, fld);
-            a + f * (self.mix(&c, hi, fld) - a)
-        };
+        let hi = lo + 1;
+        let a = Self::mix4(&cols, w, lo);
+        let b = Self::mix4(&cols, w, hi);
+        let f = (alt_m - a[0]) / (b[0] - a[0]);
         let ln_p = self.ln_p[lo] + f * (self.ln_p[hi] - self.ln_p[lo]);
         Ok(CubeAir {
-            u_mps: lerp(1),
-            v_mps: lerp(2),
-            temperature_k: lerp(3),
+            u_mps: a[1] + f * (b[1] - a[1]),
+            v_mps: a[2] + f * (b[2] - a[2]),
+            temperature_k: a[3] + f * (b[3] - a[3]),
             pressure_pa: ln_p.exp(),
         })
     }
@@ -610,5 +703,56 @@ mod tests {
         assert_eq!((polar.lon_min_deg, polar.lon_max_deg), (-180.0, 180.0));
         let dateline = CropRegion::around_launch(0.0, 179.0, 0.0, 3600.0);
         assert!(dateline.lon_min_deg > dateline.lon_max_deg);
+    }
+
+    /// The guessed-and-walked bracket equals a full linear scan even where the columns' heights
+    /// differ by several levels from the cube's mean.
+    #[test]
+    fn level_search_matches_a_full_scan() {
+        let axes = CubeAxes {
+            lat0_deg: 0.0,
+            dlat_deg: 1.0,
+            nlat: 2,
+            lon0_deg: 0.0,
+            dlon_deg: 1.0,
+            nlon: 2,
+            lon_wraps: false,
+        };
+        let nlev = 20;
+        let levels: Vec<f64> = (0..nlev).map(|k| 100_000.0 * 0.8f64.powi(k)).collect();
+        let mut data = Vec::new();
+        for i in 0..2 {
+            for j in 0..2 {
+                for k in 0..nlev {
+                    let z = 1000.0 * k as f32 + 6000.0 * (i * 2 + j) as f32;
+                    data.extend([z, k as f32, (i + j) as f32, 250.0 + k as f32]);
+                }
+            }
+        }
+        let c = Cube::new(axes, vec![0.0], levels, data, vec![0.0; 4], None, None).unwrap();
+        for n in 0..2000 {
+            let (lat, lon) = ((n % 37) as f64 / 36.0, (n % 41) as f64 / 40.0);
+            let alt = -900.0 + 37.0 * n as f64;
+            let got = c.air_at(0.0, lat, lon, alt);
+            let corners = c.locate(0.0, lat, lon).unwrap();
+            let cols = c.columns_of(&corners).unwrap();
+            let hz: Vec<f64> = (0..nlev as usize)
+                .map(|k| Cube::mix_z(&cols, &corners.w, k))
+                .collect();
+            match hz.windows(2).position(|p| p[0] <= alt && alt <= p[1]) {
+                Some(k) => {
+                    let f = (alt - hz[k]) / (hz[k + 1] - hz[k]);
+                    let want = k as f64 + f;
+                    let a = got.unwrap();
+                    assert!(
+                        (a.u_mps - want).abs() < 1e-9,
+                        "{lat} {lon} {alt}: {} vs {want}",
+                        a.u_mps
+                    );
+                }
+                None if alt > hz[nlev as usize - 1] => assert!(got.is_err()),
+                None => assert!(got.is_ok() == (alt >= hz[0] - BELOW_LOWEST_MARGIN_M)),
+            }
+        }
     }
 }

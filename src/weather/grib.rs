@@ -37,7 +37,7 @@ use chrono::{DateTime, TimeZone, Utc};
 use grib::def::grib2::GridDefinitionTemplate;
 
 use super::cube::{CropRegion, Cube, CubeAxes, SurfaceSeries, wrap_lon};
-use super::{AirState, ColumnGrid, Coverage, OutOfCoverage, SurfaceState, Weather, WeatherInfo};
+use super::{AirState, ColumnGrid, OutOfCoverage, SurfaceState, Weather, WeatherInfo};
 use crate::atmosphere::{R_AIR, geometric_from_geopotential, pressure_altitude_m};
 use crate::error::{Error, Result};
 
@@ -1070,8 +1070,7 @@ fn decode(scan: &FileScan, file: &mut File, sub: usize, n_points: usize) -> Resu
             let prev = scan
                 .fields
                 .iter()
-                .filter(|f| f.message == meta.message && f.sub < sub && f.bitmap_indicator == 0)
-                .next_back()
+                .rfind(|f| f.message == meta.message && f.sub < sub && f.bitmap_indicator == 0)
                 .ok_or_else(|| {
                     Error::input(
                         &name,
@@ -1424,7 +1423,7 @@ pub fn load_gfs(
     .map_err(|e| Error::input(&all, "isobaric fields", e))?;
     let cov = cube.coverage();
     let description = format!(
-        "GFS run {}, {}, {} isobaric levels {}–{} hPa, {} valid times {} to {}, cropped to lat {} to \
+        "GFS run {}, {}, {} isobaric levels {}–{} hPa, {} valid times {} to {}, covering lat {} to \
          {}, lon {} to {}{}{}",
         asm.run.to_rfc3339(),
         g.describe(),
@@ -1686,7 +1685,6 @@ pub fn weather_info(paths: &[PathBuf]) -> Result<String> {
             }
         }
     }
-    let _ = Coverage::GLOBAL;
     Ok(out)
 }
 
