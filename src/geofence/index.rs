@@ -149,6 +149,10 @@ impl ZoneIndex {
             index: self,
             entries: Vec::new(),
             landed_in: Vec::new(),
+            cache_parts: Vec::new(),
+            // An empty box: the first segment fills the cache.
+            cache_min: [f64::INFINITY; 2],
+            cache_max: [f64::NEG_INFINITY; 2],
         }
     }
 
@@ -323,7 +327,16 @@ pub struct ZoneTracker<'a> {
     index: &'a ZoneIndex,
     entries: Vec<ZoneEntry>,
     landed_in: Vec<usize>,
+    /// The parts whose boxes meet `cache_min..cache_max`, a box around the last segments: the
+    /// next segments inside it reuse the list instead of querying the R-tree (consecutive
+    /// segments are metres apart; the box is [`CACHE_MARGIN_DEG`] wider on every side).
+    cache_parts: Vec<usize>,
+    cache_min: [f64; 2],
+    cache_max: [f64; 2],
 }
+
+/// Margin of the tracker's candidate box, degrees (about 5 km).
+const CACHE_MARGIN_DEG: f64 = 0.05;
 
 /// Up to this many sub-intervals of one segment are checked per zone (the band ∩ each active
 /// interval); a zone with more active intervals than this in one segment is checked on the
@@ -355,10 +368,36 @@ impl ZoneTracker<'_> {
         let index = self.index;
         let min = [pa[0].min(pb[0]), pa[1].min(pb[1])];
         let max = [pa[0].max(pb[0]), pa[1].max(pb[1])];
-        for g in index.tree.locate_in_envelope_intersecting(AABB::from_corners(min, max)) {
-            let Some(part) = index.parts.get(g.data) else {
+        let cached = min[0] >= self.cache_min[0]
+            && min[1] >= self.cache_min[1]
+            && max[0] <= self.cache_max[0]
+            && max[1] <= self.cache_max[1];
+        if !cached {
+            self.cache_min = [min[0] - CACHE_MARGIN_DEG, min[1] - CACHE_MARGIN_DEG];
+            self.cache_max = [max[0] + CACHE_MARGIN_DEG, max[1] + CACHE_MARGIN_DEG];
+            self.cache_parts.clear();
+            self.cache_parts.extend(
+                index
+                    .tree
+                    .locate_in_envelope_intersecting(AABB::from_corners(
+                        self.cache_min,
+                        self.cache_max,
+                    ))
+                    .map(|g| g.data),
+            );
+        }
+        let candidates = std::mem::take(&mut self.cache_parts);
+        for &pi in &candidates {
+            let Some(part) = index.parts.get(pi) else {
                 continue;
             };
+            if part.min[0] > max[0]
+                || part.min[1] > max[1]
+                || part.max[0] < min[0]
+                || part.max[1] < min[1]
+            {
+                continue;
+            }
             let zone = part.zone;
             // Already entered before this segment: nothing earlier can be found.
             let previous = self.entries.iter().position(|e| e.zone == zone);
@@ -400,6 +439,7 @@ impl ZoneTracker<'_> {
                 }
             }
         }
+        self.cache_parts = candidates;
     }
 
     /// Checks the landing point: every zone whose footprint holds it (boundary included) and
