@@ -1,8 +1,8 @@
 //! Geofence cost per member: tracking one typical 1-hour path (2000 segments of 1.8 s, an ascent
 //! at 5 m/s from near Washington DC drifting east) against 10, 1 000 and 10 000 zones. The same
 //! 10 zones lie around the path in every set (like a local zone file); the others are scattered
-//! over the contiguous US (like a national one), so the work that grows with the zone count is
-//! the index's, not more zones actually met. Goal (DESIGN.md): 10 000 zones ≤ 1.5× the time of
+//! over the contiguous US outside the path's corridor (like a national file), so that every set
+//! meets the same zones and what grows with the zone count is the index's work only. Goal (DESIGN.md): 10 000 zones ≤ 1.5× the time of
 //! 10. Throughput is reported as members per second (one element = one member's path).
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
@@ -18,7 +18,11 @@ fn polygon(rng: &mut rand::rngs::ChaCha8Rng, lon: f64, lat: f64, r_deg: f64) -> 
         .map(|i| {
             let a = i as f64 / n as f64 * std::f64::consts::TAU;
             let r = r_deg * rng.random_range(0.6..1.0);
-            format!("[{:.6},{:.6}]", lon + r * a.cos() / lat.to_radians().cos(), lat + r * a.sin())
+            format!(
+                "[{:.6},{:.6}]",
+                lon + r * a.cos() / lat.to_radians().cos(),
+                lat + r * a.sin()
+            )
         })
         .collect();
     let first = pts[0].clone();
@@ -29,9 +33,18 @@ fn polygon(rng: &mut rand::rngs::ChaCha8Rng, lon: f64, lat: f64, r_deg: f64) -> 
 fn zone_set(n: usize) -> ZoneSet {
     let mut rng = rand::rngs::ChaCha8Rng::seed_from_u64(7);
     let limits = [
-        (r#"{"ref":"SFC"}"#, r#"{"value":180,"uom":"FL","ref":"STD","inclusive":false}"#),
-        (r#"{"ref":"SFC"}"#, r#"{"value":5000,"uom":"ft","ref":"MSL"}"#),
-        (r#"{"value":1000,"uom":"ft","ref":"AGL"}"#, r#"{"ref":"UNL"}"#),
+        (
+            r#"{"ref":"SFC"}"#,
+            r#"{"value":180,"uom":"FL","ref":"STD","inclusive":false}"#,
+        ),
+        (
+            r#"{"ref":"SFC"}"#,
+            r#"{"value":5000,"uom":"ft","ref":"MSL"}"#,
+        ),
+        (
+            r#"{"value":1000,"uom":"ft","ref":"AGL"}"#,
+            r#"{"ref":"UNL"}"#,
+        ),
     ];
     let mut features = Vec::with_capacity(n);
     for i in 0..n {
@@ -39,16 +52,33 @@ fn zone_set(n: usize) -> ZoneSet {
             // Around the path: from −77.6 to −76.6 along 39.0–39.3 N.
             (-77.6 + 0.1 * i as f64, 39.0 + 0.03 * (i % 4) as f64, 0.03)
         } else {
-            (rng.random_range(-124.0..-68.0), rng.random_range(26.0..48.0), rng.random_range(0.02..0.15))
+            // Elsewhere in the contiguous US, outside the path's corridor (−78.5..−75.5 E,
+            // 38.3..39.9 N), so that every set meets the same zones.
+            loop {
+                let (lon, lat) = (
+                    rng.random_range(-124.0..-68.0),
+                    rng.random_range(26.0..48.0),
+                );
+                if !((-78.5..-75.5).contains(&lon) && (38.3..39.9).contains(&lat)) {
+                    break (lon, lat, rng.random_range(0.02..0.15));
+                }
+            }
         };
         let (lo, hi) = limits[i % limits.len()];
-        let kind = if i % 5 == 0 { "no_landing" } else { "restricted_airspace" };
+        let kind = if i % 5 == 0 {
+            "no_landing"
+        } else {
+            "restricted_airspace"
+        };
         features.push(format!(
             r#"{{"type":"Feature","properties":{{"id":"z{i}","kind":"{kind}","lower":{lo},"upper":{hi}}},"geometry":{{"type":"Polygon","coordinates":{}}}}}"#,
             polygon(&mut rng, lon, lat, r)
         ));
     }
-    let text = format!(r#"{{"type":"FeatureCollection","features":[{}]}}"#, features.join(","));
+    let text = format!(
+        r#"{{"type":"FeatureCollection","features":[{}]}}"#,
+        features.join(",")
+    );
     ZoneSet::from_geojson_str(&text, "bench.geojson").expect("bench zones load")
 }
 

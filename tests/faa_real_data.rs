@@ -34,17 +34,29 @@ fn adds_prohibited_areas() {
     let Some(dir) = common::shared_data("faa_adds_prohibited_areas") else {
         return;
     };
-    let set = import_and_load(&common::data_file(&dir, "airspace/vncrcc_dc/Prohibited_Areas.geojson"));
+    let set = import_and_load(&common::data_file(
+        &dir,
+        "airspace/vncrcc_dc/Prohibited_Areas.geojson",
+    ));
     assert_eq!(set.zones.len(), 13);
     let index = ZoneIndex::new(&set);
     // P-40 (Camp David, Thurmont MD): SFC to 5,000 ft MSL, "TNI" = to but not including.
     let (i40, p40) = zone(&set, "P-40");
     assert_eq!(p40.lower.reference, LimitRef::Sfc);
-    assert_eq!((p40.upper.reference, p40.upper.value, p40.upper.inclusive), (LimitRef::Msl, 5000.0, false));
-    assert!(index.footprint_contains(i40, -77.4650, 39.6480), "Camp David is in P-40");
+    assert_eq!(
+        (p40.upper.reference, p40.upper.value, p40.upper.inclusive),
+        (LimitRef::Msl, 5000.0, false)
+    );
+    assert!(
+        index.footprint_contains(i40, -77.4650, 39.6480),
+        "Camp David is in P-40"
+    );
     // P-56 twice (A and B): SFC to 18,000 ft MSL, "TI" = inclusive; the White House is in one.
     let (_, p56) = zone(&set, "P-56");
-    assert_eq!((p56.upper.value, p56.upper.unit, p56.upper.inclusive), (18000.0, LimitUnit::Ft, true));
+    assert_eq!(
+        (p56.upper.value, p56.upper.unit, p56.upper.inclusive),
+        (18000.0, LimitUnit::Ft, true)
+    );
     let (i56b, _) = zone(&set, "P-56 (2)");
     let (i56a, _) = zone(&set, "P-56");
     let white_house = (-77.0365, 38.8977);
@@ -58,7 +70,10 @@ fn adds_prohibited_areas() {
     assert!(index.footprint_contains(i73, -77.0862, 38.7078));
     assert!(!index.footprint_contains(i73, -77.0365, 38.8977));
     // ADDS fields are kept.
-    assert_eq!(p40.properties.get("CITY").and_then(Value::as_str), Some("THURMONT"));
+    assert_eq!(
+        p40.properties.get("CITY").and_then(Value::as_str),
+        Some("THURMONT")
+    );
 }
 
 #[test]
@@ -66,24 +81,48 @@ fn xnotam_frz_is_the_fdc_4_2565_boundary_below_fl180() {
     let Some(dir) = common::shared_data("faa_xnotam_frz") else {
         return;
     };
-    let set = import_and_load(&common::data_file(&dir, "airspace/vncrcc_dc/detail_4_2565.xml"));
+    let set = import_and_load(&common::data_file(
+        &dir,
+        "airspace/vncrcc_dc/detail_4_2565.xml",
+    ));
     assert_eq!(set.zones.len(), 1);
     let z = &set.zones[0];
     assert_eq!(z.id, "FDC 4/2565");
     assert_eq!(z.lower.reference, LimitRef::Sfc);
     // 17,999 ft "HEI" in the NOTAM is "up to but not including FL180", a pressure altitude.
-    assert_eq!((z.upper.reference, z.upper.unit, z.upper.value, z.upper.inclusive), (LimitRef::Std, LimitUnit::Fl, 180.0, false));
+    assert_eq!(
+        (
+            z.upper.reference,
+            z.upper.unit,
+            z.upper.value,
+            z.upper.inclusive
+        ),
+        (LimitRef::Std, LimitUnit::Fl, 180.0, false)
+    );
     assert!(z.properties.contains_key("faa_upper_as_published"));
     let index = ZoneIndex::new(&set);
-    assert!(index.footprint_contains(0, -77.0364, 38.8594), "DCA VOR/DME is in the FRZ");
-    assert!(!index.footprint_contains(0, -76.6122, 39.2904), "Baltimore is not");
+    assert!(
+        index.footprint_contains(0, -77.0364, 38.8594),
+        "DCA VOR/DME is in the FRZ"
+    );
+    assert!(
+        !index.footprint_contains(0, -76.6122, 39.2904),
+        "Baltimore is not"
+    );
     // Every vertex of vNCRCC's frz.geojson (made from the same XML) is on our boundary, within 1 m.
     let frz: Value = serde_json::from_str(
-        &std::fs::read_to_string(common::data_file(&dir, "airspace/vncrcc_dc/frz.geojson")).expect("read"),
+        &std::fs::read_to_string(common::data_file(&dir, "airspace/vncrcc_dc/frz.geojson"))
+            .expect("read"),
     )
     .expect("json");
-    let ring = frz["features"][0]["geometry"]["coordinates"][0].as_array().expect("ring");
-    let ours: Vec<[f64; 2]> = z.footprint.0[0].exterior().coords().map(|c| [c.x, c.y]).collect();
+    let ring = frz["features"][0]["geometry"]["coordinates"][0]
+        .as_array()
+        .expect("ring");
+    let ours: Vec<[f64; 2]> = z.footprint.0[0]
+        .exterior()
+        .coords()
+        .map(|c| [c.x, c.y])
+        .collect();
     for c in ring {
         let p = [c[0].as_f64().expect("lon"), c[1].as_f64().expect("lat")];
         let d = ours
@@ -105,27 +144,49 @@ fn xnotam_sfra_is_the_30_nm_circle_about_dca() {
     let Some(dir) = common::shared_data("faa_xnotam_sfra") else {
         return;
     };
-    let set = import_and_load(&common::data_file(&dir, "airspace/vncrcc_dc/detail_4_9433.xml"));
+    let set = import_and_load(&common::data_file(
+        &dir,
+        "airspace/vncrcc_dc/detail_4_9433.xml",
+    ));
     assert_eq!(set.zones.len(), 1);
     let z = &set.zones[0];
-    assert_eq!((z.upper.reference, z.upper.value, z.upper.inclusive), (LimitRef::Std, 180.0, false));
+    assert_eq!(
+        (z.upper.reference, z.upper.value, z.upper.inclusive),
+        (LimitRef::Std, 180.0, false)
+    );
     let index = ZoneIndex::new(&set);
     // DCA VOR/DME 38°51'34"N 77°02'11"W; 30 NM = 55 560 m.
-    let dca = Point::new(-(77.0 + 2.0 / 60.0 + 11.0 / 3600.0), 38.0 + 51.0 / 60.0 + 34.0 / 3600.0);
+    let dca = Point::new(
+        -(77.0 + 2.0 / 60.0 + 11.0 / 3600.0),
+        38.0 + 51.0 / 60.0 + 34.0 / 3600.0,
+    );
     for k in 0..72 {
         let b = k as f64 * 5.0 + 1.3;
         let inside = Geodesic.destination(dca, b, 55_560.0 * 0.9995);
         let outside = Geodesic.destination(dca, b, 55_560.0 * 1.0015);
-        assert!(index.footprint_contains(0, inside.x(), inside.y()), "bearing {b}");
-        assert!(!index.footprint_contains(0, outside.x(), outside.y()), "bearing {b}");
+        assert!(
+            index.footprint_contains(0, inside.x(), inside.y()),
+            "bearing {b}"
+        );
+        assert!(
+            !index.footprint_contains(0, outside.x(), outside.y()),
+            "bearing {b}"
+        );
     }
     // vNCRCC's sfra.geojson vertices (on the 30 NM circle) are all inside our circle.
     let sfra: Value = serde_json::from_str(
-        &std::fs::read_to_string(common::data_file(&dir, "airspace/vncrcc_dc/sfra.geojson")).expect("read"),
+        &std::fs::read_to_string(common::data_file(&dir, "airspace/vncrcc_dc/sfra.geojson"))
+            .expect("read"),
     )
     .expect("json");
-    for c in sfra["features"][0]["geometry"]["coordinates"][0].as_array().expect("ring") {
+    for c in sfra["features"][0]["geometry"]["coordinates"][0]
+        .as_array()
+        .expect("ring")
+    {
         let (lon, lat) = (c[0].as_f64().expect("lon"), c[1].as_f64().expect("lat"));
-        assert!(index.footprint_contains(0, lon, lat), "SFRA vertex {lon},{lat}");
+        assert!(
+            index.footprint_contains(0, lon, lat),
+            "SFRA vertex {lon},{lat}"
+        );
     }
 }

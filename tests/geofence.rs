@@ -70,7 +70,10 @@ fn a_path_that_clips_a_corner_between_two_points_enters() {
     assert_eq!(ev.entries.len(), 1, "{ev:?}");
     let e = ev.entries[0];
     // Entry where the segment meets the top edge y = 0.01: s = 0.5/1.5 = 1/3.
-    assert!((e.lat_deg - 0.01).abs() < 1e-12 && (e.lon_deg - 0.0095).abs() < 1e-12, "{e:?}");
+    assert!(
+        (e.lat_deg - 0.01).abs() < 1e-12 && (e.lon_deg - 0.0095).abs() < 1e-12,
+        "{e:?}"
+    );
     assert!((e.time_unix_s - 10.0 / 3.0).abs() < 1e-9);
     // Shifted outward so that it misses the corner: no entry.
     let a = pt(0.0, 0.0095, 0.0116, 1000.0);
@@ -104,7 +107,10 @@ fn a_pass_over_the_top_does_not_enter_and_a_pass_through_the_band_does() {
     assert_eq!(ev.entries.len(), 1);
     assert!((ev.entries[0].alt_m - 400.0).abs() < 1e-6);
     // Climbing so fast that the ceiling is passed before the edge: no entry.
-    let steep = [pt(0.0, -0.005, 0.005, 300.0), pt(60.0, 0.015, 0.005, 1300.0)];
+    let steep = [
+        pt(0.0, -0.005, 0.005, 300.0),
+        pt(60.0, 0.015, 0.005, 1300.0),
+    ];
     // alt at the west edge (s = 0.25) is 550 m > 457.2 m.
     assert!(run(&set, &steep).entries.is_empty());
 }
@@ -202,18 +208,30 @@ fn an_antimeridian_zone() {
       "geometry":{"type":"Polygon","coordinates":[[[179.5,-1],[-179.5,-1],[-179.5,1],[179.5,1],[179.5,-1]]]}}"#;
     let set = zones(f);
     // A segment crossing the antimeridian at the equator, from 179.0 to −179.0.
-    let ev = run(&set, &[pt(0.0, 179.0, 0.0, 100.0), pt(100.0, -179.0, 0.0, 100.0)]);
+    let ev = run(
+        &set,
+        &[pt(0.0, 179.0, 0.0, 100.0), pt(100.0, -179.0, 0.0, 100.0)],
+    );
     assert_eq!(ev.entries.len(), 1);
     assert!((ev.entries[0].lon_deg - 179.5).abs() < 1e-9);
     // A path wholly on the west side of the antimeridian, landing at −179.8.
-    let ev = run(&set, &[pt(0.0, -179.9, 0.5, 100.0), pt(100.0, -179.8, 0.5, 0.0)]);
+    let ev = run(
+        &set,
+        &[pt(0.0, -179.9, 0.5, 100.0), pt(100.0, -179.8, 0.5, 0.0)],
+    );
     assert_eq!(ev.entries.len(), 1);
     assert!((ev.entries[0].lon_deg + 179.9).abs() < 1e-9);
     assert_eq!(ev.landed_in, vec![0]);
     // And one far away on either side: nothing.
-    let ev = run(&set, &[pt(0.0, 178.0, 0.5, 100.0), pt(100.0, 179.0, 0.5, 0.0)]);
+    let ev = run(
+        &set,
+        &[pt(0.0, 178.0, 0.5, 100.0), pt(100.0, 179.0, 0.5, 0.0)],
+    );
     assert_eq!(ev, ZoneEvents::default());
-    let ev = run(&set, &[pt(0.0, -178.0, 0.5, 100.0), pt(100.0, -179.0, 0.5, 0.0)]);
+    let ev = run(
+        &set,
+        &[pt(0.0, -178.0, 0.5, 100.0), pt(100.0, -179.0, 0.5, 0.0)],
+    );
     assert_eq!(ev, ZoneEvents::default());
 }
 
@@ -225,10 +243,16 @@ fn a_hole_is_outside_the_zone() {
         [[0.01,0.01],[0.01,0.03],[0.03,0.03],[0.03,0.01],[0.01,0.01]]]}}"#;
     let set = zones(f);
     // Wholly inside the hole: no entry, no landing.
-    let ev = run(&set, &[pt(0.0, 0.015, 0.02, 50.0), pt(10.0, 0.025, 0.02, 0.0)]);
+    let ev = run(
+        &set,
+        &[pt(0.0, 0.015, 0.02, 50.0), pt(10.0, 0.025, 0.02, 0.0)],
+    );
     assert_eq!(ev, ZoneEvents::default());
     // From the hole out across the zone's body: enters at the hole's edge x = 0.03.
-    let ev = run(&set, &[pt(0.0, 0.025, 0.02, 50.0), pt(10.0, 0.035, 0.02, 0.0)]);
+    let ev = run(
+        &set,
+        &[pt(0.0, 0.025, 0.02, 50.0), pt(10.0, 0.035, 0.02, 0.0)],
+    );
     assert!((ev.entries[0].lon_deg - 0.03).abs() < 1e-12);
     assert_eq!(ev.landed_in, vec![0]);
 }
@@ -242,16 +266,40 @@ fn an_inactive_zone_counts_only_while_active() {
     let set = zones(f);
     let t0 = 1_704_067_200.0; // 2024-01-01T00:00:00Z
     // Inside the footprint from t0 to t0 + 60: before activation.
-    let ev = run(&set, &[pt(t0, 0.005, 0.005, 100.0), pt(t0 + 60.0, 0.006, 0.005, 100.0)]);
+    let ev = run(
+        &set,
+        &[
+            pt(t0, 0.005, 0.005, 100.0),
+            pt(t0 + 60.0, 0.006, 0.005, 100.0),
+        ],
+    );
     assert!(ev.entries.is_empty() && ev.landed_in.is_empty(), "{ev:?}");
     // Inside from t0 to t0 + 200: entry at activation, t0 + 100.
-    let ev = run(&set, &[pt(t0, 0.005, 0.005, 100.0), pt(t0 + 200.0, 0.006, 0.005, 100.0)]);
+    let ev = run(
+        &set,
+        &[
+            pt(t0, 0.005, 0.005, 100.0),
+            pt(t0 + 200.0, 0.006, 0.005, 100.0),
+        ],
+    );
     assert_eq!(ev.entries.len(), 1);
     assert!((ev.entries[0].time_unix_s - (t0 + 100.0)).abs() < 1e-6);
     // Landing at t0 + 150 (active) counts; at t0 + 250 it does not.
-    let ev = run(&set, &[pt(t0 + 140.0, 0.5, 0.5, 10.0), pt(t0 + 150.0, 0.005, 0.005, 0.0)]);
+    let ev = run(
+        &set,
+        &[
+            pt(t0 + 140.0, 0.5, 0.5, 10.0),
+            pt(t0 + 150.0, 0.005, 0.005, 0.0),
+        ],
+    );
     assert_eq!(ev.landed_in, vec![0]);
-    let ev = run(&set, &[pt(t0 + 240.0, 0.5, 0.5, 10.0), pt(t0 + 250.0, 0.005, 0.005, 0.0)]);
+    let ev = run(
+        &set,
+        &[
+            pt(t0 + 240.0, 0.5, 0.5, 10.0),
+            pt(t0 + 250.0, 0.005, 0.005, 0.0),
+        ],
+    );
     assert!(ev.landed_in.is_empty());
 }
 
@@ -267,8 +315,14 @@ fn a_circle_zone_is_within_0_1_percent_of_its_radius() {
         let bearing = k as f64 + 0.37;
         let inside = Geodesic.destination(c, bearing, 5000.0 * 0.9999);
         let outside = Geodesic.destination(c, bearing, 5000.0 * 1.001);
-        assert!(index.footprint_contains(0, inside.x(), inside.y()), "bearing {bearing}");
-        assert!(!index.footprint_contains(0, outside.x(), outside.y()), "bearing {bearing}");
+        assert!(
+            index.footprint_contains(0, inside.x(), inside.y()),
+            "bearing {bearing}"
+        );
+        assert!(
+            !index.footprint_contains(0, outside.x(), outside.y()),
+            "bearing {bearing}"
+        );
     }
 }
 
@@ -289,7 +343,10 @@ fn probes_just_inside_and_outside_every_vertex_and_edge() {
         [0.0, 0.01],
         [0.0, 0.0],
     ];
-    let coords: Vec<String> = ring.iter().map(|c| format!("[{},{}]", c[0], c[1])).collect();
+    let coords: Vec<String> = ring
+        .iter()
+        .map(|c| format!("[{},{}]", c[0], c[1]))
+        .collect();
     let f = format!(
         r#"{{"type":"Feature","properties":{{"id":"c","kind":"no_landing"}},
         "geometry":{{"type":"Polygon","coordinates":[[{}]]}}}}"#,
@@ -361,7 +418,10 @@ fn entries_are_first_per_zone_and_sorted_by_zone() {
         pt(20.0, 0.005, 0.005, 100.0),
     ];
     let ev = run(&set, &path);
-    assert_eq!(ev.entries.iter().map(|e| e.zone).collect::<Vec<_>>(), vec![0, 1]);
+    assert_eq!(
+        ev.entries.iter().map(|e| e.zone).collect::<Vec<_>>(),
+        vec![0, 1]
+    );
     assert!((ev.entries[1].time_unix_s - 1.25).abs() < 1e-9); // first entry into "a"
     assert!((ev.entries[0].time_unix_s - 6.25).abs() < 1e-9);
     assert_eq!(ev.landed_in, vec![1]);
@@ -370,7 +430,10 @@ fn entries_are_first_per_zone_and_sorted_by_zone() {
 #[test]
 fn a_path_starting_inside_enters_at_its_first_point() {
     let set = zones(&square("s", 0.0, 0.0, 0.01, SFC, UNL));
-    let ev = run(&set, &[pt(5.0, 0.005, 0.005, 0.0), pt(15.0, 0.02, 0.005, 10.0)]);
+    let ev = run(
+        &set,
+        &[pt(5.0, 0.005, 0.005, 0.0), pt(15.0, 0.02, 0.005, 10.0)],
+    );
     assert_eq!(ev.entries[0].time_unix_s, 5.0);
 }
 
@@ -383,7 +446,10 @@ fn properties_outside_the_schema_are_kept() {
     let z = &set.zones[0];
     assert_eq!(z.threshold, Some(0.02));
     assert_eq!(z.source.as_deref(), Some("made up"));
-    assert_eq!(z.properties.get("operator_note").and_then(|v| v.as_str()), Some("call tower"));
+    assert_eq!(
+        z.properties.get("operator_note").and_then(|v| v.as_str()),
+        Some("call tower")
+    );
     assert_eq!(z.properties.len(), 2);
 }
 
@@ -399,14 +465,32 @@ fn invalid_zones_are_refused_with_file_feature_and_reason() {
     let cases = [
         (poly("[[0,0],[1,0],[1,1],[0,1]]", ""), "not closed"),
         (poly("[[0,0],[1,0],[0,0]]", ""), "at least 4"),
-        (poly("[[0,0],[1,1],[1,0],[0,1],[0,0]]", ""), "self-intersection"),
+        (
+            poly("[[0,0],[1,1],[1,0],[0,1],[0,0]]", ""),
+            "self-intersection",
+        ),
         (poly("[[0,0],[1,0],[1,95],[0,0]]", ""), "latitude 95"),
         (poly("[[0,0],[400,0],[1,1],[0,0]]", ""), "longitude 400"),
         (poly(ok, r#","threshold":1.5"#), "threshold"),
-        (poly(ok, r#","lower":{"value":5,"uom":"yd","ref":"MSL"}"#), "uom"),
-        (poly(ok, r#","lower":{"value":5,"uom":"m","ref":"GND"}"#), "ref"),
-        (poly(ok, r#","lower":{"value":5000,"uom":"ft","ref":"MSL"},"upper":{"value":1000,"uom":"ft","ref":"MSL"}"#), "floor"),
-        (poly(ok, r#","upper":{"value":50,"uom":"FL","ref":"MSL"}"#), "STD"),
+        (
+            poly(ok, r#","lower":{"value":5,"uom":"yd","ref":"MSL"}"#),
+            "uom",
+        ),
+        (
+            poly(ok, r#","lower":{"value":5,"uom":"m","ref":"GND"}"#),
+            "ref",
+        ),
+        (
+            poly(
+                ok,
+                r#","lower":{"value":5000,"uom":"ft","ref":"MSL"},"upper":{"value":1000,"uom":"ft","ref":"MSL"}"#,
+            ),
+            "floor",
+        ),
+        (
+            poly(ok, r#","upper":{"value":50,"uom":"FL","ref":"MSL"}"#),
+            "STD",
+        ),
         (poly(ok, r#","active":[{"start":"yesterday"}]"#), "RFC 3339"),
     ];
     for (f, want) in &cases {
@@ -418,7 +502,10 @@ fn invalid_zones_are_refused_with_file_feature_and_reason() {
     let kind = load_err(
         r#"{"type":"Feature","properties":{"id":"z2","kind":"forbidden"},"geometry":{"type":"Polygon","coordinates":[[[0,0],[1,0],[1,1],[0,0]]]}}"#,
     );
-    assert!(kind.contains("feature z2") && kind.contains("unknown kind"), "{kind}");
+    assert!(
+        kind.contains("feature z2") && kind.contains("unknown kind"),
+        "{kind}"
+    );
     let dup = load_err(&format!("{},{}", poly(ok, ""), poly(ok, "")));
     assert!(dup.contains("duplicate"), "{dup}");
 }
@@ -436,11 +523,17 @@ fn duplicate_ids_across_files_and_folder_loading() {
     std::fs::write(dir.path().join("a.json"), f("one")).expect("write");
     std::fs::write(dir.path().join("notes.txt"), "not a zone").expect("write");
     let set = ZoneSet::load(&[dir.path().to_path_buf()]).expect("folder loads");
-    assert_eq!(set.zones.iter().map(|z| z.id.as_str()).collect::<Vec<_>>(), ["one", "two"]);
+    assert_eq!(
+        set.zones.iter().map(|z| z.id.as_str()).collect::<Vec<_>>(),
+        ["one", "two"]
+    );
     std::fs::write(dir.path().join("c.geojson"), f("one")).expect("write");
     let err = ZoneSet::load(&[dir.path().to_path_buf()]).expect_err("duplicate id");
     let msg = err.to_string();
-    assert!(msg.contains("c.geojson") && msg.contains("a.json") && msg.contains("one"), "{msg}");
+    assert!(
+        msg.contains("c.geojson") && msg.contains("a.json") && msg.contains("one"),
+        "{msg}"
+    );
     assert_eq!(err.exit_code(), 2);
 }
 
@@ -461,7 +554,10 @@ fn check_report_lists_every_zone() {
     let p = dir.path().join("z.geojson");
     std::fs::write(&p, text).expect("write");
     let report = habrisk::geofence::check_report(&[p]).expect("report");
-    assert!(report.starts_with("1 zones in 1 files: all valid"), "{report}");
+    assert!(
+        report.starts_with("1 zones in 1 files: all valid"),
+        "{report}"
+    );
     assert!(report.contains("FL180 (not included)"), "{report}");
     assert!(report.contains("506.0 hPa"), "{report}");
     assert!(report.contains("area: 96."), "{report}"); // 0.1° × 0.1° at 38.85°N ≈ 96.3 km²

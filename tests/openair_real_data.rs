@@ -113,7 +113,11 @@ fn openaip_fixtures_match_the_reference_parser() {
         let exp = expected["features"].as_array().expect("features");
         assert_eq!(set.zones.len(), exp.len(), "{name}: feature count");
         for (z, e) in set.zones.iter().zip(exp) {
-            assert_eq!(z.name, e["properties"]["name"].as_str().expect("name"), "{name}");
+            assert_eq!(
+                z.name,
+                e["properties"]["name"].as_str().expect("name"),
+                "{name}"
+            );
             assert_eq!(
                 z.properties.get("class").and_then(Value::as_str),
                 e["properties"]["class"].as_str(),
@@ -133,17 +137,32 @@ fn openaip_fixtures_match_the_reference_parser() {
             );
             let theirs = ring_of(e);
             assert_eq!(z.footprint.0.len(), 1, "{name}: one polygon");
-            let ours: Vec<[f64; 2]> = z.footprint.0[0].exterior().coords().map(|c| [c.x, c.y]).collect();
+            let ours: Vec<[f64; 2]> = z.footprint.0[0]
+                .exterior()
+                .coords()
+                .map(|c| [c.x, c.y])
+                .collect();
             let lat0 = theirs[0][1];
-            let (xs, ys): (Vec<f64>, Vec<f64>) =
-                theirs.iter().map(|c| (to_m(*c, lat0)[0], to_m(*c, lat0)[1])).unzip();
-            let size = (xs.iter().cloned().fold(f64::MIN, f64::max) - xs.iter().cloned().fold(f64::MAX, f64::min))
-                .max(ys.iter().cloned().fold(f64::MIN, f64::max) - ys.iter().cloned().fold(f64::MAX, f64::min));
+            let (xs, ys): (Vec<f64>, Vec<f64>) = theirs
+                .iter()
+                .map(|c| (to_m(*c, lat0)[0], to_m(*c, lat0)[1]))
+                .unzip();
+            let size = (xs.iter().cloned().fold(f64::MIN, f64::max)
+                - xs.iter().cloned().fold(f64::MAX, f64::min))
+            .max(
+                ys.iter().cloned().fold(f64::MIN, f64::max)
+                    - ys.iter().cloned().fold(f64::MAX, f64::min),
+            );
             let tol = (0.01 * size).max(30.0);
             let h1 = directed_hausdorff_m(&theirs, &ours, lat0);
             let h2 = directed_hausdorff_m(&ours, &theirs, lat0);
-            eprintln!("{name}: Hausdorff {h1:.1} m / {h2:.1} m (size {size:.0} m, tolerance {tol:.0} m)");
-            assert!(h1 <= tol && h2 <= tol, "{name}: outlines differ by {h1:.1} / {h2:.1} m");
+            eprintln!(
+                "{name}: Hausdorff {h1:.1} m / {h2:.1} m (size {size:.0} m, tolerance {tol:.0} m)"
+            );
+            assert!(
+                h1 <= tol && h2 <= tol,
+                "{name}: outlines differ by {h1:.1} / {h2:.1} m"
+            );
         }
     }
 }
@@ -157,12 +176,25 @@ fn openaip_version_2_records_are_kept() {
     let (_json, set) = import_and_load(&common::data_file(&fixtures, "version-2-commands.txt"));
     assert_eq!(set.zones.len(), 8);
     let z = &set.zones[6];
-    assert_eq!(z.properties.get("type").and_then(Value::as_str), Some("TMA"));
-    assert_eq!(z.properties.get("frequency").and_then(Value::as_str), Some("123.505"));
-    assert_eq!(z.properties.get("transponder_code").and_then(Value::as_str), Some("7000"));
+    assert_eq!(
+        z.properties.get("type").and_then(Value::as_str),
+        Some("TMA")
+    );
+    assert_eq!(
+        z.properties.get("frequency").and_then(Value::as_str),
+        Some("123.505")
+    );
+    assert_eq!(
+        z.properties.get("transponder_code").and_then(Value::as_str),
+        Some("7000")
+    );
     // AA 2025-01-01T12:00Z/13:00Z, 14:00Z/15:00Z, NONE/2025-02-02T12:00Z, 2025-03-03T11:00Z/NONE.
     let t = |s: &str| habrisk::geofence::schema::parse_rfc3339(s).expect("time");
-    let got: Vec<(f64, f64)> = z.active.iter().map(|a| (a.start_unix_s, a.end_unix_s)).collect();
+    let got: Vec<(f64, f64)> = z
+        .active
+        .iter()
+        .map(|a| (a.start_unix_s, a.end_unix_s))
+        .collect();
     assert_eq!(
         got,
         vec![
@@ -186,7 +218,10 @@ fn the_whole_france_file_imports_with_every_polygon_valid() {
     let t0 = Instant::now();
     let (json, set) = import_and_load(&path);
     let secs = t0.elapsed().as_secs_f64();
-    eprintln!("France: {} airspaces imported and validated in {secs:.2} s", set.zones.len());
+    eprintln!(
+        "France: {} airspaces imported and validated in {secs:.2} s",
+        set.zones.len()
+    );
     assert_eq!(json["features"].as_array().map(Vec::len), Some(1611));
     assert_eq!(set.zones.len(), 1611);
     let circles = json["features"]
@@ -197,8 +232,16 @@ fn the_whole_france_file_imports_with_every_polygon_valid() {
         .count();
     assert_eq!(circles, 149, "one circle per DC record");
     // Every limit kind of the file is present.
-    let fl = set.zones.iter().filter(|z| z.upper.reference == LimitRef::Std).count();
-    let agl = set.zones.iter().filter(|z| z.lower.reference == LimitRef::Agl).count();
+    let fl = set
+        .zones
+        .iter()
+        .filter(|z| z.upper.reference == LimitRef::Std)
+        .count();
+    let agl = set
+        .zones
+        .iter()
+        .filter(|z| z.lower.reference == LimitRef::Agl)
+        .count();
     assert!(fl > 600 && agl > 90, "FL ceilings {fl}, AGL floors {agl}");
 }
 
@@ -207,11 +250,24 @@ fn us_st_george_files_import() {
     let Some(dir) = common::shared_data("erictaylor_ksgu") else {
         return;
     };
-    for f in ["ksgu-airspaces.txt", "ksgu-ultralight-restricted-airspaces.txt"] {
-        let (_json, set) = import_and_load(&common::data_file(&dir, &format!("airspace/erictaylor_ksgu/{f}")));
+    for f in [
+        "ksgu-airspaces.txt",
+        "ksgu-ultralight-restricted-airspaces.txt",
+    ] {
+        let (_json, set) = import_and_load(&common::data_file(
+            &dir,
+            &format!("airspace/erictaylor_ksgu/{f}"),
+        ));
         assert!(!set.zones.is_empty(), "{f}");
         for z in &set.zones {
-            assert!(z.footprint.0.iter().all(|p| p.exterior().0.iter().all(|c| c.x < -100.0)), "{f}: {} is in Utah", z.id);
+            assert!(
+                z.footprint
+                    .0
+                    .iter()
+                    .all(|p| p.exterior().0.iter().all(|c| c.x < -100.0)),
+                "{f}: {} is in Utah",
+                z.id
+            );
         }
     }
 }

@@ -79,7 +79,11 @@ fn limit_line(l: &VerticalLimit) -> String {
             l.metres,
             fl_of_msl(l.metres)
         ),
-        LimitRef::Msl => format!("{d} = {:.0} m MSL ≈ FL{:.0} (ISA)", l.metres, fl_of_msl(l.metres)),
+        LimitRef::Msl => format!(
+            "{d} = {:.0} m MSL ≈ FL{:.0} (ISA)",
+            l.metres,
+            fl_of_msl(l.metres)
+        ),
         LimitRef::Std => format!(
             "{d} = {:.1} hPa ≈ {:.0} m MSL in ISA (the pressure decides)",
             l.pressure_pa / 100.0,

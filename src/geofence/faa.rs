@@ -84,7 +84,11 @@ fn faa_limit(
             LimitRef::Agl
         }
         "STD" => LimitRef::Std,
-        o => return Err(format!("unknown datum \"{o}\" (MSL, SFC, AGL, STD, ALT, HEI)")),
+        o => {
+            return Err(format!(
+                "unknown datum \"{o}\" (MSL, SFC, AGL, STD, ALT, HEI)"
+            ));
+        }
     };
     if unit == LimitUnit::Fl && reference != LimitRef::Std {
         return Ok((
@@ -162,7 +166,9 @@ fn parse_adds(text: &str, file: &str) -> Result<Vec<FeatureDraft>> {
             lower,
             upper,
             active: Vec::new(),
-            source: Some(format!("FAA ADDS special use airspace, {src}, OBJECTID {object_id}")),
+            source: Some(format!(
+                "FAA ADDS special use airspace, {src}, OBJECTID {object_id}"
+            )),
             geometry,
             radius_m: None,
             extra,
@@ -183,10 +189,18 @@ fn repair_geometry(mut g: Value) -> Value {
             return; // leave malformed rings for the loader to refuse
         }
         if remove_spikes(&mut ring) > 0 {
-            *r = Value::Array(ring.iter().map(|c| serde_json::json!([c[0], c[1]])).collect());
+            *r = Value::Array(
+                ring.iter()
+                    .map(|c| serde_json::json!([c[0], c[1]]))
+                    .collect(),
+            );
         }
     };
-    let ty = g.get("type").and_then(Value::as_str).unwrap_or("").to_string();
+    let ty = g
+        .get("type")
+        .and_then(Value::as_str)
+        .unwrap_or("")
+        .to_string();
     if let Some(coords) = g.get_mut("coordinates") {
         match ty.as_str() {
             "Polygon" => coords
@@ -255,7 +269,9 @@ fn parse_xml(text: &str, file: &str) -> Result<Node> {
                 }
             }
             Ok(Event::End(_)) => {
-                let n = stack.pop().ok_or_else(|| bad("unbalanced end tag".into()))?;
+                let n = stack
+                    .pop()
+                    .ok_or_else(|| bad("unbalanced end tag".into()))?;
                 match stack.last_mut() {
                     Some(top) => top.children.push(n),
                     None => return Err(bad("unbalanced end tag".into())),
@@ -374,10 +390,12 @@ fn parse_xnotam(text: &str, file: &str) -> Result<Vec<FeatureDraft>> {
             }
             let circle = match shapes.as_slice() {
                 [only] => {
-                    let avx: Vec<&Node> = only.children.iter().filter(|c| c.name == "Avx").collect();
+                    let avx: Vec<&Node> =
+                        only.children.iter().filter(|c| c.name == "Avx").collect();
                     match avx.as_slice() {
                         [a] if a.text_of("codeType") == Some("CIR") => {
-                            let c = avx_point(a).ok_or_else(|| err("circle centre unreadable".into()))?;
+                            let c = avx_point(a)
+                                .ok_or_else(|| err("circle centre unreadable".into()))?;
                             let r: f64 = a
                                 .text_of("valRadiusArc")
                                 .and_then(|v| v.parse().ok())
@@ -405,9 +423,8 @@ fn parse_xnotam(text: &str, file: &str) -> Result<Vec<FeatureDraft>> {
                     let mut ring = Vec::new();
                     for a in merged.children.iter().filter(|c| c.name == "Avx") {
                         match a.text_of("codeType") {
-                            Some("GRC") | Some("RHL") => ring.push(
-                                avx_point(a).ok_or_else(|| err("vertex unreadable".into()))?,
-                            ),
+                            Some("GRC") | Some("RHL") => ring
+                                .push(avx_point(a).ok_or_else(|| err("vertex unreadable".into()))?),
                             o => {
                                 return Err(err(format!(
                                     "merged boundary vertex type {o:?} is not supported (GRC only)"
@@ -459,10 +476,16 @@ mod tests {
     #[test]
     fn the_17999_ft_ceiling_is_fl180_exclusive() {
         let (l, p) = faa_limit(17_999.0, "FT", "HEI", false, true).expect("limit");
-        assert_eq!((l.reference, l.unit, l.value, l.inclusive), (LimitRef::Std, LimitUnit::Fl, 180.0, false));
+        assert_eq!(
+            (l.reference, l.unit, l.value, l.inclusive),
+            (LimitRef::Std, LimitUnit::Fl, 180.0, false)
+        );
         assert!(p.is_some());
         let (l, _) = faa_limit(5000.0, "FT", "MSL", true, true).expect("limit");
-        assert_eq!((l.reference, l.value, l.inclusive), (LimitRef::Msl, 5000.0, false));
+        assert_eq!(
+            (l.reference, l.value, l.inclusive),
+            (LimitRef::Msl, 5000.0, false)
+        );
         let (l, _) = faa_limit(0.0, "FT", "SFC", false, false).expect("limit");
         assert_eq!(l.reference, LimitRef::Sfc);
         let (l, _) = faa_limit(ADDS_UNLIMITED, "FT", "OTHER", false, true).expect("limit");

@@ -127,7 +127,13 @@ mod tests {
 
     #[test]
     fn unwrap_across_the_antimeridian() {
-        let mut ring = vec![[179.0, 0.0], [-179.0, 0.0], [-179.0, 1.0], [179.0, 1.0], [179.0, 0.0]];
+        let mut ring = vec![
+            [179.0, 0.0],
+            [-179.0, 0.0],
+            [-179.0, 1.0],
+            [179.0, 1.0],
+            [179.0, 0.0],
+        ];
         assert_eq!(unwrap_ring(&mut ring), 0.0);
         assert_eq!(ring[1], [181.0, 0.0]);
         assert_eq!(ring[3], [179.0, 1.0]);
@@ -141,7 +147,9 @@ mod tests {
         let d = densify_ring(&ring);
         assert!(d.len() > ring.len() + 8);
         let top = d.iter().map(|c| c[1]).fold(f64::MIN, f64::max);
-        let expected = (45f64.to_radians().tan() / 10f64.to_radians().cos()).atan().to_degrees();
+        let expected = (45f64.to_radians().tan() / 10f64.to_radians().cos())
+            .atan()
+            .to_degrees();
         assert!((top - expected).abs() < 1e-3, "{top} vs {expected}");
     }
 }

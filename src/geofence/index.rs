@@ -14,8 +14,8 @@
 //! reaching past 180 is indexed a second time shifted by −360°, and a segment that crosses it is
 //! unwrapped (its end moved by ±360°) and also tested shifted by ∓360°.
 
-use geo::algorithm::kernels::{Kernel, Orientation, RobustKernel};
 use geo::Coord;
+use geo::algorithm::kernels::{Kernel, Orientation, RobustKernel};
 use rstar::primitives::{GeomWithData, Rectangle};
 use rstar::{AABB, RTree, RTreeObject};
 
@@ -23,7 +23,7 @@ use super::ZoneSet;
 use super::vertical::{ParamInterval, VerticalLimit, band_interval};
 use super::{ActiveInterval, Zone};
 use crate::flight::PathPoint;
-use crate::outcome::{ZoneEntry, ZoneKind};
+use crate::outcome::ZoneEntry;
 
 /// One zone edge, [lon, lat] degrees.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -54,8 +54,6 @@ struct ZoneInfo {
     lower: VerticalLimit,
     upper: VerticalLimit,
     active: Vec<ActiveInterval>,
-    #[allow(dead_code)]
-    kind: ZoneKind,
 }
 
 /// R-tree over the zones' footprints and edges. `Send + Sync`: one index, shared by every
@@ -137,7 +135,6 @@ impl ZoneIndex {
                 lower: z.lower,
                 upper: z.upper,
                 active: z.active.clone(),
-                kind: z.kind,
             })
             .collect();
         ZoneIndex { parts, tree, zones }
@@ -170,8 +167,11 @@ impl ZoneIndex {
     /// altitude and time. For tests and reports.
     pub fn footprint_contains(&self, zone: usize, lon_deg: f64, lat_deg: f64) -> bool {
         let p = [lon_deg, lat_deg];
-        self.parts_at(p, p)
-            .any(|pi| self.parts.get(pi).is_some_and(|part| part.zone == zone && part.contains_closed(p)))
+        self.parts_at(p, p).any(|pi| {
+            self.parts
+                .get(pi)
+                .is_some_and(|part| part.zone == zone && part.contains_closed(p))
+        })
     }
 
     fn parts_at(&self, min: [f64; 2], max: [f64; 2]) -> impl Iterator<Item = usize> + '_ {
@@ -255,7 +255,10 @@ fn param_on(p: [f64; 2], q: [f64; 2], r: [f64; 2]) -> f64 {
 }
 
 fn in_box(a: [f64; 2], b: [f64; 2], r: [f64; 2]) -> bool {
-    r[0] >= a[0].min(b[0]) && r[0] <= a[0].max(b[0]) && r[1] >= a[1].min(b[1]) && r[1] <= a[1].max(b[1])
+    r[0] >= a[0].min(b[0])
+        && r[0] <= a[0].max(b[0])
+        && r[1] >= a[1].min(b[1])
+        && r[1] <= a[1].max(b[1])
 }
 
 /// The smallest parameter u along p → q of a common point of the closed segments p q and a b,
@@ -402,7 +405,10 @@ impl ZoneTracker<'_> {
             // Already entered before this segment: nothing earlier can be found.
             let previous = self.entries.iter().position(|e| e.zone == zone);
             if let Some(i) = previous
-                && self.entries.get(i).is_some_and(|e| e.time_unix_s <= a.time_unix_s)
+                && self
+                    .entries
+                    .get(i)
+                    .is_some_and(|e| e.time_unix_s <= a.time_unix_s)
             {
                 continue;
             }
@@ -452,7 +458,10 @@ impl ZoneTracker<'_> {
             [p.lon_deg + 360.0, p.lat_deg],
         ];
         for q in pts {
-            for g in index.tree.locate_in_envelope_intersecting(AABB::from_corners(q, q)) {
+            for g in index
+                .tree
+                .locate_in_envelope_intersecting(AABB::from_corners(q, q))
+            {
                 let Some(part) = index.parts.get(g.data) else {
                     continue;
                 };
@@ -565,15 +574,33 @@ mod tests {
         let u = segment_hit([0.0, 0.0], [2.0, 0.0], [1.0, -1.0], [1.0, 1.0]);
         assert_eq!(u, Some(0.5));
         // Touching an edge end.
-        assert_eq!(segment_hit([0.0, 0.0], [2.0, 0.0], [1.0, 0.0], [1.0, 1.0]), Some(0.5));
+        assert_eq!(
+            segment_hit([0.0, 0.0], [2.0, 0.0], [1.0, 0.0], [1.0, 1.0]),
+            Some(0.5)
+        );
         // Collinear overlap starts at the edge's nearer end.
-        assert_eq!(segment_hit([0.0, 0.0], [4.0, 0.0], [3.0, 0.0], [1.0, 0.0]), Some(0.25));
+        assert_eq!(
+            segment_hit([0.0, 0.0], [4.0, 0.0], [3.0, 0.0], [1.0, 0.0]),
+            Some(0.25)
+        );
         // Parallel apart, and disjoint.
-        assert_eq!(segment_hit([0.0, 0.0], [4.0, 0.0], [0.0, 1.0], [4.0, 1.0]), None);
-        assert_eq!(segment_hit([0.0, 0.0], [1.0, 0.0], [2.0, -1.0], [2.0, 1.0]), None);
+        assert_eq!(
+            segment_hit([0.0, 0.0], [4.0, 0.0], [0.0, 1.0], [4.0, 1.0]),
+            None
+        );
+        assert_eq!(
+            segment_hit([0.0, 0.0], [1.0, 0.0], [2.0, -1.0], [2.0, 1.0]),
+            None
+        );
         // A point on an edge.
-        assert_eq!(segment_hit([1.0, 0.0], [1.0, 0.0], [0.0, 0.0], [2.0, 0.0]), Some(0.0));
+        assert_eq!(
+            segment_hit([1.0, 0.0], [1.0, 0.0], [0.0, 0.0], [2.0, 0.0]),
+            Some(0.0)
+        );
         // Segment ending on the edge.
-        assert_eq!(segment_hit([0.0, 0.0], [1.0, 0.0], [1.0, -1.0], [1.0, 1.0]), Some(1.0));
+        assert_eq!(
+            segment_hit([0.0, 0.0], [1.0, 0.0], [1.0, -1.0], [1.0, 1.0]),
+            Some(1.0)
+        );
     }
 }

@@ -132,10 +132,19 @@ pub fn parse(text: &str, file: &str) -> Result<Vec<Value>> {
                         "DA needs radius (NM), start angle, end angle: \"{rest}\""
                     )));
                 };
-                if !(r_nm > 0.0) {
+                if r_nm.is_nan() || r_nm <= 0.0 {
                     return Err(err(format!("DA radius {r_nm} NM is not positive")));
                 }
-                arc(&mut d.ring, c, r_nm * NM_M, r_nm * NM_M, a1, a2, d.clockwise, true);
+                arc(
+                    &mut d.ring,
+                    c,
+                    r_nm * NM_M,
+                    r_nm * NM_M,
+                    a1,
+                    a2,
+                    d.clockwise,
+                    true,
+                );
             }
             "DB" => {
                 let c = d
@@ -177,7 +186,10 @@ fn pnt(c: [f64; 2]) -> Point<f64> {
 }
 
 fn parse_positive(s: &str) -> Option<f64> {
-    s.trim().parse::<f64>().ok().filter(|v| *v > 0.0 && v.is_finite())
+    s.trim()
+        .parse::<f64>()
+        .ok()
+        .filter(|v| *v > 0.0 && v.is_finite())
 }
 
 /// Appends arc vertices from bearing `b1` to `b2` about `c` (clockwise when `cw`), the radius
@@ -204,7 +216,11 @@ fn arc(
     }
     let n = (sweep / ARC_STEP_DEG).ceil().max(1.0) as usize;
     let sign = if cw { 1.0 } else { -1.0 };
-    let (first, last) = if ends { (0, n) } else { (1, n.saturating_sub(1)) };
+    let (first, last) = if ends {
+        (0, n)
+    } else {
+        (1, n.saturating_sub(1))
+    };
     for k in first..=last {
         if !ends && n < 2 {
             break;
@@ -233,8 +249,10 @@ pub fn parse_coord(s: &str) -> std::result::Result<[f64; 2], String> {
     if !hemi.get(1..).unwrap_or("").trim().is_empty() {
         return Err(format!("coordinate \"{}\" has extra text", s.trim()));
     }
-    let lat = sexagesimal(lat_s).ok_or_else(|| format!("latitude \"{}\" unreadable", lat_s.trim()))?;
-    let lon = sexagesimal(lon_s).ok_or_else(|| format!("longitude \"{}\" unreadable", lon_s.trim()))?;
+    let lat =
+        sexagesimal(lat_s).ok_or_else(|| format!("latitude \"{}\" unreadable", lat_s.trim()))?;
+    let lon =
+        sexagesimal(lon_s).ok_or_else(|| format!("longitude \"{}\" unreadable", lon_s.trim()))?;
     if lat > 90.0 || lon > 180.0 {
         return Err(format!("coordinate \"{}\" out of range", s.trim()));
     }
@@ -265,7 +283,11 @@ fn sexagesimal(s: &str) -> Option<f64> {
 /// 5000 MSL, 1000FT AGL, 500FT GND, 1500m AMSL, 3000F, 4500FT STD. Unit default ft, datum
 /// default MSL.
 pub fn parse_altitude(s: &str) -> std::result::Result<VerticalLimit, String> {
-    let u: String = s.to_ascii_uppercase().chars().filter(|c| !c.is_whitespace()).collect();
+    let u: String = s
+        .to_ascii_uppercase()
+        .chars()
+        .filter(|c| !c.is_whitespace())
+        .collect();
     let bad = || format!("altitude \"{}\" is not understood", s.trim());
     match u.as_str() {
         "GND" | "SFC" | "SURFACE" | "0" => return Ok(VerticalLimit::surface()),
@@ -338,8 +360,12 @@ fn finish(d: Draft, file: &str, source_name: &str) -> Result<FeatureDraft> {
         .clone()
         .filter(|n| !n.is_empty())
         .unwrap_or_else(|| format!("OpenAir airspace at line {}", d.line));
-    let lower = d.lower.ok_or_else(|| err(format!("{name}: no AL (floor)")))?;
-    let upper = d.upper.ok_or_else(|| err(format!("{name}: no AH (ceiling)")))?;
+    let lower = d
+        .lower
+        .ok_or_else(|| err(format!("{name}: no AL (floor)")))?;
+    let upper = d
+        .upper
+        .ok_or_else(|| err(format!("{name}: no AH (ceiling)")))?;
     let mut extra = d.extra.clone();
     extra.insert("class".into(), d.class.clone().into());
     let (geometry, radius_m) = if let Some((c, r)) = d.circle {
@@ -351,7 +377,10 @@ fn finish(d: Draft, file: &str, source_name: &str) -> Result<FeatureDraft> {
         let w = d
             .width_nm
             .ok_or_else(|| err(format!("{name}: airway (DY) without V W= width")))?;
-        (airway_geometry(&d.airway, w * NM_M / 2.0).map_err(err)?, None)
+        (
+            airway_geometry(&d.airway, w * NM_M / 2.0).map_err(err)?,
+            None,
+        )
     } else {
         let mut ring = d.ring.clone();
         if ring.first() != ring.last()
@@ -407,7 +436,11 @@ pub fn remove_spikes(ring: &mut Vec<[f64; 2]>) -> usize {
         match spike {
             Some(i) => {
                 // Remove the spike's tip and one copy of its base.
-                let (hi, lo) = if (i + 1) % n > i { ((i + 1) % n, i) } else { (i, (i + 1) % n) };
+                let (hi, lo) = if (i + 1) % n > i {
+                    ((i + 1) % n, i)
+                } else {
+                    (i, (i + 1) % n)
+                };
                 ring.remove(hi);
                 ring.remove(lo);
                 removed += 1;
@@ -433,14 +466,34 @@ fn airway_geometry(points: &[[f64; 2]], half_m: f64) -> std::result::Result<Valu
         let brg = Geodesic.bearing(pnt(a), pnt(b));
         let mut ring = Vec::new();
         // Cap about b from brg − 90 clockwise to brg + 90, then about a from brg + 90 to brg + 270.
-        arc(&mut ring, b, half_m, half_m, brg - 90.0, brg + 90.0, true, true);
-        arc(&mut ring, a, half_m, half_m, brg + 90.0, brg + 270.0, true, true);
+        arc(
+            &mut ring,
+            b,
+            half_m,
+            half_m,
+            brg - 90.0,
+            brg + 90.0,
+            true,
+            true,
+        );
+        arc(
+            &mut ring,
+            a,
+            half_m,
+            half_m,
+            brg + 90.0,
+            brg + 270.0,
+            true,
+            true,
+        );
         unwrap_ring(&mut ring);
         if let Some(&f) = ring.first() {
             ring.push(f);
         }
         let poly = Polygon::new(
-            ring.iter().map(|c| geo::Coord { x: c[0], y: c[1] }).collect(),
+            ring.iter()
+                .map(|c| geo::Coord { x: c[0], y: c[1] })
+                .collect(),
             vec![],
         );
         let mp = MultiPolygon::new(vec![poly]);
@@ -450,17 +503,16 @@ fn airway_geometry(points: &[[f64; 2]], half_m: f64) -> std::result::Result<Valu
         });
     }
     let mp = union.ok_or("an airway needs at least two DY points")?;
-    let polys: Vec<Value> = mp
-        .0
-        .iter()
-        .map(|p| {
-            let ring: Vec<[f64; 2]> = p.exterior().coords().map(|c| [c.x, c.y]).collect();
-            polygon_geometry(&ring)
-                .get("coordinates")
-                .cloned()
-                .unwrap_or(Value::Null)
-        })
-        .collect();
+    let polys: Vec<Value> =
+        mp.0.iter()
+            .map(|p| {
+                let ring: Vec<[f64; 2]> = p.exterior().coords().map(|c| [c.x, c.y]).collect();
+                polygon_geometry(&ring)
+                    .get("coordinates")
+                    .cloned()
+                    .unwrap_or(Value::Null)
+            })
+            .collect();
     Ok(match polys.len() {
         1 => serde_json::json!({"type": "Polygon", "coordinates": polys[0]}),
         _ => serde_json::json!({"type": "MultiPolygon", "coordinates": polys}),
@@ -487,9 +539,20 @@ mod tests {
     #[test]
     fn spikes_are_removed() {
         // A square with the edge (1,0)→(1,1) drawn three times: (1,0),(1,1),(1,0),(1,1).
-        let mut r = vec![[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0], [0.0, 0.0]];
+        let mut r = vec![
+            [0.0, 0.0],
+            [1.0, 0.0],
+            [1.0, 1.0],
+            [1.0, 0.0],
+            [1.0, 1.0],
+            [0.0, 1.0],
+            [0.0, 0.0],
+        ];
         assert_eq!(remove_spikes(&mut r), 1);
-        assert_eq!(r, vec![[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0], [0.0, 0.0]]);
+        assert_eq!(
+            r,
+            vec![[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0], [0.0, 0.0]]
+        );
         let mut ok = vec![[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 0.0]];
         assert_eq!(remove_spikes(&mut ok), 0);
         assert_eq!(ok.len(), 4);
@@ -498,16 +561,25 @@ mod tests {
     #[test]
     fn altitudes_in_every_spelling() {
         let l = parse_altitude("2500FT AMSL").expect("ft amsl");
-        assert_eq!((l.reference, l.unit, l.value), (LimitRef::Msl, LimitUnit::Ft, 2500.0));
+        assert_eq!(
+            (l.reference, l.unit, l.value),
+            (LimitRef::Msl, LimitUnit::Ft, 2500.0)
+        );
         let l = parse_altitude("FL 65").expect("fl");
-        assert_eq!((l.reference, l.unit, l.value), (LimitRef::Std, LimitUnit::Fl, 65.0));
+        assert_eq!(
+            (l.reference, l.unit, l.value),
+            (LimitRef::Std, LimitUnit::Fl, 65.0)
+        );
         let l = parse_altitude("1000FT AGL").expect("agl");
         assert_eq!((l.reference, l.value), (LimitRef::Agl, 1000.0));
         let l = parse_altitude("1500m AMSL").expect("m");
         assert_eq!((l.unit, l.metres), (LimitUnit::M, 1500.0));
         assert_eq!(parse_altitude("GND").expect("gnd").reference, LimitRef::Sfc);
         assert_eq!(parse_altitude("UNL").expect("unl").reference, LimitRef::Unl);
-        assert_eq!(parse_altitude("5000 MSL").expect("msl").metres, 5000.0 * 0.3048);
+        assert_eq!(
+            parse_altitude("5000 MSL").expect("msl").metres,
+            5000.0 * 0.3048
+        );
         assert!(parse_altitude("high").is_err());
     }
 }

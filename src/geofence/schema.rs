@@ -6,7 +6,7 @@
 //! ceiling, open or short rings, coordinates out of range, self-intersections (geo's OGC
 //! validation), duplicate ids.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use geo::{Coord, LineString, MultiPolygon, Polygon, Validation};
 use serde_json::{Map, Value};
@@ -129,7 +129,13 @@ fn parse_feature(f: &Value, index: usize, file: &str) -> Result<Zone> {
     let id = match props.get("id").or_else(|| fo.get("id")) {
         Some(Value::String(s)) if !s.trim().is_empty() => s.clone(),
         Some(Value::Number(n)) => n.to_string(),
-        _ => return Err(Error::input(file, &anon, "has no \"id\" (a non-empty string)")),
+        _ => {
+            return Err(Error::input(
+                file,
+                &anon,
+                "has no \"id\" (a non-empty string)",
+            ));
+        }
     };
     let place = format!("feature {id}");
     let bad = |reason: String| Error::input(file, &place, reason);
@@ -155,14 +161,16 @@ fn parse_feature(f: &Value, index: usize, file: &str) -> Result<Zone> {
     };
     let lower = match props.get("lower") {
         None => VerticalLimit::surface(),
-        Some(v) => parse_limit(v, "lower").map_err(|r| bad(r))?,
+        Some(v) => parse_limit(v, "lower").map_err(&bad)?,
     };
     let upper = match props.get("upper") {
         None => VerticalLimit::unlimited(),
-        Some(v) => parse_limit(v, "upper").map_err(|r| bad(r))?,
+        Some(v) => parse_limit(v, "upper").map_err(&bad)?,
     };
     if lower.reference == LimitRef::Unl {
-        return Err(bad("\"lower\" cannot be UNL (unlimited is a ceiling)".into()));
+        return Err(bad(
+            "\"lower\" cannot be UNL (unlimited is a ceiling)".into()
+        ));
     }
     if lower.nominal_msl_m() >= upper.nominal_msl_m()
         && (lower.reference == upper.reference
@@ -190,7 +198,7 @@ fn parse_feature(f: &Value, index: usize, file: &str) -> Result<Zone> {
     };
     let active = match props.get("active") {
         None | Some(Value::Null) => Vec::new(),
-        Some(v) => parse_active(v).map_err(|r| bad(r))?,
+        Some(v) => parse_active(v).map_err(&bad)?,
     };
     let source = match props.get("source") {
         None | Some(Value::Null) => None,
@@ -212,7 +220,7 @@ fn parse_feature(f: &Value, index: usize, file: &str) -> Result<Zone> {
         .get("geometry")
         .and_then(Value::as_object)
         .ok_or_else(|| bad("has no \"geometry\" object".into()))?;
-    let footprint = parse_geometry(geometry, radius_m).map_err(|r| bad(r))?;
+    let footprint = parse_geometry(geometry, radius_m).map_err(&bad)?;
     let properties: Map<String, Value> = props
         .iter()
         .filter(|(k, _)| !SCHEMA_KEYS.contains(&k.as_str()))
@@ -235,9 +243,11 @@ fn parse_feature(f: &Value, index: usize, file: &str) -> Result<Zone> {
 
 /// Parses `{"value", "uom", "ref", "inclusive"?}` or `{"ref": "UNL"}`.
 pub fn parse_limit(v: &Value, key: &str) -> std::result::Result<VerticalLimit, String> {
-    let o = v
-        .as_object()
-        .ok_or_else(|| format!("\"{key}\" must be an object like {{\"value\": 0, \"uom\": \"ft\", \"ref\": \"SFC\"}}"))?;
+    let o = v.as_object().ok_or_else(|| {
+        format!(
+            "\"{key}\" must be an object like {{\"value\": 0, \"uom\": \"ft\", \"ref\": \"SFC\"}}"
+        )
+    })?;
     for k in o.keys() {
         if !["value", "uom", "ref", "inclusive"].contains(&k.as_str()) {
             return Err(format!(
@@ -369,9 +379,10 @@ pub fn format_rfc3339(t: f64) -> String {
 }
 
 fn parse_position(v: &Value) -> std::result::Result<[f64; 2], String> {
-    let a = v.as_array().filter(|a| a.len() >= 2).ok_or_else(|| {
-        format!("a position must be [longitude, latitude], got {v}")
-    })?;
+    let a = v
+        .as_array()
+        .filter(|a| a.len() >= 2)
+        .ok_or_else(|| format!("a position must be [longitude, latitude], got {v}"))?;
     let lon = a.first().and_then(Value::as_f64);
     let lat = a.get(1).and_then(Value::as_f64);
     match (lon, lat) {
@@ -510,7 +521,10 @@ fn parse_geometry(
             let r = radius_m.ok_or("a Point zone is a circle: it needs \"radius_m\"")?;
             let c = parse_position(coords)?;
             let ring = circle_ring(c, r);
-            Ok(MultiPolygon::new(vec![build_polygon(vec![ring], "circle")?]))
+            Ok(MultiPolygon::new(vec![build_polygon(
+                vec![ring],
+                "circle",
+            )?]))
         }
         other => Err(format!(
             "geometry type \"{other}\" is not a zone (Polygon, MultiPolygon, or Point with radius_m)"
@@ -638,9 +652,4 @@ pub fn unique_ids(drafts: &mut [FeatureDraft]) {
             }
         }
     }
-}
-
-/// Used by tests: a path's file name.
-pub fn file_name(p: &Path) -> String {
-    p.display().to_string()
 }

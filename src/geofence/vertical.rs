@@ -214,7 +214,9 @@ impl ParamInterval {
 
     /// Whether the interval holds no point.
     pub fn is_empty(&self) -> bool {
-        !(self.lo < self.hi || (self.lo == self.hi && !self.lo_open && !self.hi_open))
+        let point_ok = self.lo == self.hi && !self.lo_open && !self.hi_open;
+        let nonempty = self.lo < self.hi || point_ok;
+        !nonempty
     }
 
     /// The intersection with another interval.
@@ -338,8 +340,7 @@ mod tests {
         assert!(band_interval(&lo, &hi, &pt(1000.0, 9e4, 0.0), &pt(1000.0, 9e4, 0.0)).is_empty());
         let hi_incl = VerticalLimit::new(LimitRef::Msl, 1000.0, LimitUnit::M, true);
         assert!(
-            !band_interval(&lo, &hi_incl, &pt(1000.0, 9e4, 0.0), &pt(1000.0, 9e4, 0.0))
-                .is_empty()
+            !band_interval(&lo, &hi_incl, &pt(1000.0, 9e4, 0.0), &pt(1000.0, 9e4, 0.0)).is_empty()
         );
         // Touching from above at one point: empty when exclusive.
         assert!(band_interval(&lo, &hi, &pt(1000.0, 9e4, 0.0), &pt(2000.0, 8e4, 0.0)).is_empty());
