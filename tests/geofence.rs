@@ -626,3 +626,45 @@ proptest! {
         }
     }
 }
+
+#[test]
+fn the_index_is_shared_between_threads() {
+    fn assert_send_sync<T: Send + Sync>() {}
+    assert_send_sync::<ZoneIndex>();
+}
+
+#[test]
+fn openair_import_round_trips_through_the_loader() {
+    use habrisk::geofence::{ImportFormat, LimitRef, import};
+    let dir = tempfile::tempdir().expect("temp dir");
+    let p = dir.path().join("test.txt");
+    std::fs::write(
+        &p,
+        "* a circle, an arc sector and a polygon\n\
+         AC R\nAN Circle\nAL GND\nAH FL95\nV X=39:00:00 N 077:00:00 W\nDC 2\n\
+         AC Q\nAN Sector\nAL 1000FT AGL\nAH 5000FT AMSL\nAA 2026-06-01T12:00Z/NONE\n\
+         V X=39:30:00 N 076:30:00 W\nDP 39:30:00 N 076:30:00 W\nV D=+\nDA 3,0,90\nDP 39:30:00 N 076:30:00 W\n",
+    )
+    .expect("write");
+    let text = import(ImportFormat::OpenAir, &p).expect("import");
+    let set = ZoneSet::from_geojson_str(&text, "imported").expect("loads back");
+    assert_eq!(set.zones.len(), 2);
+    let index = ZoneIndex::new(&set);
+    // The circle: 2 NM = 3704 m about 39N 77W.
+    assert!(index.footprint_contains(0, -77.0, 39.0 + 3690.0 / 111_000.0));
+    assert!(!index.footprint_contains(0, -77.0, 39.0 + 3730.0 / 111_000.0));
+    assert_eq!(set.zones[0].upper.reference, LimitRef::Std);
+    // The sector spans bearings 0..90: north-east of the centre is inside, south-west is not.
+    assert!(index.footprint_contains(1, -76.5 + 0.02, 39.5 + 0.02));
+    assert!(!index.footprint_contains(1, -76.5 - 0.02, 39.5 - 0.02));
+    assert_eq!(set.zones[1].lower.reference, LimitRef::Agl);
+    assert_eq!(set.zones[1].active.len(), 1);
+    assert!(set.zones[1].active[0].end_unix_s.is_infinite());
+    assert!(set.zones.iter().all(|z| z.threshold.is_none()));
+    // A bad record names its line.
+    std::fs::write(&p, "AC R\nAN X\nAL GND\nAH sky high\n").expect("write");
+    let msg = import(ImportFormat::OpenAir, &p)
+        .expect_err("bad altitude")
+        .to_string();
+    assert!(msg.contains("line 4") && msg.contains("sky high"), "{msg}");
+}

@@ -16,7 +16,11 @@ pub fn shared_data(test: &str) -> Option<PathBuf> {
         }
         Some(dir) => {
             let dir = PathBuf::from(dir);
-            assert!(dir.is_dir(), "{SHARED_DATA_VAR}={} is not a folder", dir.display());
+            assert!(
+                dir.is_dir(),
+                "{SHARED_DATA_VAR}={} is not a folder",
+                dir.display()
+            );
             Some(dir)
         }
     }
