@@ -668,3 +668,37 @@ fn openair_import_round_trips_through_the_loader() {
         .to_string();
     assert!(msg.contains("line 4") && msg.contains("sky high"), "{msg}");
 }
+
+#[test]
+fn long_edges_are_great_circles() {
+    // A band 20° wide whose northern edge runs 45°N → 45°N: as a great circle it bulges to
+    // 45.44°N at 10°E (tan φ = tan 45° / cos 10°), so 45.3°N, 10°E is inside, though it is
+    // north of the straight longitude/latitude line.
+    let f = r#"{"type":"Feature","properties":{"id":"wide","kind":"no_landing"},
+      "geometry":{"type":"Polygon","coordinates":[[[0,40],[20,40],[20,45],[0,45],[0,40]]]}}"#;
+    let set = zones(f);
+    let index = ZoneIndex::new(&set);
+    assert!(index.footprint_contains(0, 10.0, 45.3));
+    assert!(!index.footprint_contains(0, 10.0, 45.5));
+}
+
+#[test]
+fn a_multipolygon_zone() {
+    let f = r#"{"type":"Feature","properties":{"id":"two","kind":"restricted_airspace"},
+      "geometry":{"type":"MultiPolygon","coordinates":[
+        [[[0,0],[0.01,0],[0.01,0.01],[0,0.01],[0,0]]],
+        [[[0.02,0],[0.03,0],[0.03,0.01],[0.02,0.01],[0.02,0]]]]}}"#;
+    let set = zones(f);
+    // Between the two parts: nothing; into the second: an entry at its west edge.
+    let ev = run(
+        &set,
+        &[pt(0.0, 0.012, 0.005, 10.0), pt(10.0, 0.018, 0.005, 10.0)],
+    );
+    assert!(ev.entries.is_empty());
+    let ev = run(
+        &set,
+        &[pt(0.0, 0.015, 0.005, 10.0), pt(10.0, 0.025, 0.005, 0.0)],
+    );
+    assert!((ev.entries[0].lon_deg - 0.02).abs() < 1e-12);
+    assert_eq!(ev.landed_in, vec![0]);
+}

@@ -142,7 +142,7 @@ mod tests {
     #[test]
     fn long_edges_follow_the_great_circle() {
         // An east-west edge along 45°N over 20° of longitude: the great circle bulges poleward
-        // (its vertex is at 45.34°N by Napier's rules: tan φ_max = tan 45° / cos 10°).
+        // (its vertex is at 45.44°N by Napier's rules: tan φ_max = tan 45° / cos 10°).
         let ring = vec![[0.0, 45.0], [20.0, 45.0], [20.0, 40.0], [0.0, 45.0]];
         let d = densify_ring(&ring);
         assert!(d.len() > ring.len() + 8);
