@@ -416,6 +416,7 @@ fn manifest_for(dir: &Path, inputs: &Path) -> Manifest {
             sha256: sha256_file(&inputs.join("plan.toml")).unwrap(),
         }],
         outputs: vec![],
+        options: None,
     };
     m.hash_outputs(dir, &["summary.json", "report.pdf"])
         .unwrap();
@@ -573,7 +574,7 @@ fn write_report_files_hashes_every_output_and_the_archive_verifies() {
         .unwrap();
     let mut data = fake_data(Decision::NoGo, false);
     data.provenance.inputs.clear(); // the made-up inputs do not exist on disk
-    let m = write_report_files(&out, &mut data, &["summary.json"]).unwrap();
+    let m = write_report_files(&out, &mut data, &["summary.json"], None).unwrap();
     out.commit().unwrap();
     let names: Vec<&str> = m.outputs.iter().map(|o| o.path.as_str()).collect();
     assert_eq!(

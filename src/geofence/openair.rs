@@ -132,7 +132,7 @@ pub fn parse(text: &str, file: &str) -> Result<Vec<Value>> {
                         "DA needs radius (NM), start angle, end angle: \"{rest}\""
                     )));
                 };
-                if !(r_nm > 0.0) {
+                if r_nm.is_nan() || r_nm <= 0.0 {
                     return Err(err(format!("DA radius {r_nm} NM is not positive")));
                 }
                 arc(

@@ -6,7 +6,7 @@
 //! ceiling, open or short rings, coordinates out of range, self-intersections (geo's OGC
 //! validation), duplicate ids.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use geo::{Coord, LineString, MultiPolygon, Polygon, Validation};
 use serde_json::{Map, Value};
@@ -161,11 +161,11 @@ fn parse_feature(f: &Value, index: usize, file: &str) -> Result<Zone> {
     };
     let lower = match props.get("lower") {
         None => VerticalLimit::surface(),
-        Some(v) => parse_limit(v, "lower").map_err(|r| bad(r))?,
+        Some(v) => parse_limit(v, "lower").map_err(&bad)?,
     };
     let upper = match props.get("upper") {
         None => VerticalLimit::unlimited(),
-        Some(v) => parse_limit(v, "upper").map_err(|r| bad(r))?,
+        Some(v) => parse_limit(v, "upper").map_err(&bad)?,
     };
     if lower.reference == LimitRef::Unl {
         return Err(bad(
@@ -198,7 +198,7 @@ fn parse_feature(f: &Value, index: usize, file: &str) -> Result<Zone> {
     };
     let active = match props.get("active") {
         None | Some(Value::Null) => Vec::new(),
-        Some(v) => parse_active(v).map_err(|r| bad(r))?,
+        Some(v) => parse_active(v).map_err(&bad)?,
     };
     let source = match props.get("source") {
         None | Some(Value::Null) => None,
@@ -220,7 +220,7 @@ fn parse_feature(f: &Value, index: usize, file: &str) -> Result<Zone> {
         .get("geometry")
         .and_then(Value::as_object)
         .ok_or_else(|| bad("has no \"geometry\" object".into()))?;
-    let footprint = parse_geometry(geometry, radius_m).map_err(|r| bad(r))?;
+    let footprint = parse_geometry(geometry, radius_m).map_err(&bad)?;
     let properties: Map<String, Value> = props
         .iter()
         .filter(|(k, _)| !SCHEMA_KEYS.contains(&k.as_str()))
@@ -652,9 +652,4 @@ pub fn unique_ids(drafts: &mut [FeatureDraft]) {
             }
         }
     }
-}
-
-/// Used by tests: a path's file name.
-pub fn file_name(p: &Path) -> String {
-    p.display().to_string()
 }

@@ -214,7 +214,9 @@ impl ParamInterval {
 
     /// Whether the interval holds no point.
     pub fn is_empty(&self) -> bool {
-        !(self.lo < self.hi || (self.lo == self.hi && !self.lo_open && !self.hi_open))
+        let point_ok = self.lo == self.hi && !self.lo_open && !self.hi_open;
+        let nonempty = self.lo < self.hi || point_ok;
+        !nonempty
     }
 
     /// The intersection with another interval.

@@ -246,6 +246,7 @@ mod tests {
             seed: 1,
             inputs: vec![],
             outputs: vec![fh("a", "1"), fh("b", "2"), fh("c", "3")],
+            options: None,
         };
         let mut r = a.clone();
         r.outputs = vec![fh("a", "1"), fh("b", "9"), fh("d", "4")];
