@@ -102,25 +102,24 @@ fn the_starter_plan_assesses_and_writes_every_contract_file() {
 
 #[test]
 fn results_are_byte_identical_for_any_thread_count() {
+    // The same command line in three folders, with 1, 2 and 3 worker threads: every output,
+    // the PDF included (its provenance holds the command line), must be the same bytes.
     let dir = tempfile::tempdir().unwrap();
+    let plan = starter();
     let mut outs = Vec::new();
     for threads in ["1", "2", "3"] {
-        let out = dir.path().join(format!("t{threads}"));
-        let o = habrisk(
-            &[
-                "assess",
-                &starter(),
-                "--members",
-                "60",
-                "--threads",
-                threads,
-                "--out",
-                out.to_str().unwrap(),
-            ],
-            &repo(),
-        );
+        let cwd = dir.path().join(format!("t{threads}"));
+        std::fs::create_dir(&cwd).unwrap();
+        let o = Command::new(env!("CARGO_BIN_EXE_habrisk"))
+            .args(["assess", &plan, "--members", "60", "--out", "out"])
+            .arg("--zones")
+            .arg(repo().join("zones"))
+            .current_dir(&cwd)
+            .env("RAYON_NUM_THREADS", threads)
+            .output()
+            .unwrap();
         assert!(o.status.code().unwrap() != 2, "{}", stderr(&o));
-        outs.push(out);
+        outs.push(cwd.join("out"));
     }
     for f in [
         "summary.json",
@@ -129,6 +128,7 @@ fn results_are_byte_identical_for_any_thread_count() {
         "landings.geojson",
         "paths.kml",
         "report.pdf",
+        "manifest.json",
     ] {
         let a = std::fs::read(outs[0].join(f)).unwrap();
         for o in &outs[1..] {
@@ -137,6 +137,34 @@ fn results_are_byte_identical_for_any_thread_count() {
                 "{f} differs between thread counts"
             );
         }
+    }
+    // --threads gives the same numbers (the PDF and manifest record the flag itself).
+    let out = dir.path().join("flag");
+    let o = habrisk(
+        &[
+            "assess",
+            &plan,
+            "--members",
+            "60",
+            "--threads",
+            "2",
+            "--out",
+            out.to_str().unwrap(),
+        ],
+        &repo(),
+    );
+    assert!(o.status.code().unwrap() != 2, "{}", stderr(&o));
+    for f in [
+        "summary.json",
+        "zones.csv",
+        "members.csv",
+        "landings.geojson",
+        "paths.kml",
+    ] {
+        assert!(
+            std::fs::read(outs[0].join(f)).unwrap() == std::fs::read(out.join(f)).unwrap(),
+            "{f} differs with --threads"
+        );
     }
 }
 
@@ -206,7 +234,7 @@ fn bad_plans_exit_2_naming_the_file_and_key() {
         ),
         (good.replace("mass = 7.77", "mass = -1.0"), "payload.mass"),
         (
-            good.replace("members = 2000", "members = 0"),
+            good.replace("members = 6000", "members = 0"),
             "ensemble.members",
         ),
         (
@@ -227,6 +255,7 @@ fn bad_plans_exit_2_naming_the_file_and_key() {
         ),
     ];
     for (text, needle) in cases {
+        assert_ne!(text, good, "the case for {needle} must change the plan");
         let (code, err) = bad_plan(&text);
         assert_eq!(code, 2, "{needle}: {err}");
         assert!(err.contains("bad.toml"), "{needle}: {err}");
