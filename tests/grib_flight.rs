@@ -76,8 +76,9 @@ fn a_uniform_west_wind_lands_where_the_hand_calculation_says() {
     assert_eq!(result.status, FlightStatus::Landed);
 
     let (up_angle, up_time) = by_hand(30_000.0, |_| 5.0);
-    let (down_angle, down_time) =
-        by_hand(30_000.0, |h| 5.0 * (RHO0 / standard_at(h).density_kg_m3).sqrt());
+    let (down_angle, down_time) = by_hand(30_000.0, |h| {
+        5.0 * (RHO0 / standard_at(h).density_kg_m3).sqrt()
+    });
     let expected_lon = lon + (10.0 / lat.to_radians().cos() * (up_angle + down_angle)).to_degrees();
     let end = result.end.point;
     let east_error_m = (end.lon_deg - expected_lon).to_radians() * R_EARTH * lat.to_radians().cos();
