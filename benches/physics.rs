@@ -1,6 +1,9 @@
 //! Cost of one evaluation of the physical ascent's rates (eq 19 with C_d(Re) solved, and with the
 //! thermal model on: solar position, radiation, convection, eqs 4 and 6), the unit of work the
-//! RK4 integrator repeats four times a step.
+//! RK4 integrator repeats four times a step; and the cost of one whole full-physics member of the
+//! ensemble (the starter plan `templates/flight.toml`, thermal model on, at the default step, on
+//! the built-in weather, with the wind error field and the shipped DC zones checked), the unit
+//! behind the target of 10 000 members in ≤ 10 s on 2 cores (≲ 2 ms per member per core).
 
 use std::hint::black_box;
 
@@ -95,5 +98,40 @@ fn bench_parts(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, bench_rates, bench_parts);
+fn bench_member(c: &mut Criterion) {
+    use habrisk::ensemble::{EnsembleSpec, run_member};
+    use habrisk::geofence::{ZoneIndex, ZoneSet};
+    use std::path::{Path, PathBuf};
+    let plan = habrisk::plan::FlightPlan::load(Path::new("templates/flight.toml")).expect("plan");
+    assert!(plan.thermal_enabled, "the starter plan has the thermal model on");
+    let weather = habrisk::assess::load_weather(&plan, &[]).expect("weather");
+    let (models, _) = habrisk::assess::profile_models(&plan, weather.as_ref()).expect("models");
+    let zones = ZoneSet::load(&[PathBuf::from("zones")]).expect("zones");
+    let index = ZoneIndex::new(&zones);
+    let spec = EnsembleSpec {
+        weather: weather.as_ref(),
+        models: models.as_ref(),
+        zones: &index,
+        uncertainty: &plan.uncertainty,
+        seed: plan.seed,
+        launch: habrisk::assess::launch_site(&plan),
+        time_step_s: habrisk::plan::DEFAULT_TIME_STEP_S,
+        max_duration_s: plan.flight.max_duration_s,
+        keep_paths_below: 0,
+        keep_every_s: 60.0,
+    };
+    let name = format!(
+        "member full physics thermal on dt {} s dc zones",
+        habrisk::plan::DEFAULT_TIME_STEP_S
+    );
+    let mut i = 0u64;
+    c.bench_function(&name, |b| {
+        b.iter(|| {
+            i += 1;
+            black_box(run_member(black_box(&spec), i))
+        })
+    });
+}
+
+criterion_group!(benches, bench_rates, bench_parts, bench_member);
 criterion_main!(benches);

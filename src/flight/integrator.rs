@@ -276,6 +276,11 @@ fn run_stage(
                     Err(OutOfCoverage) => break,
                 };
                 let gt = event_value(model, phase, &from_vector(t + theta * h, &yt), &et.at);
+                if gt.abs() < 1e-6 {
+                    // Converged, from either side: this iterate is the event point.
+                    best = (theta, yt, et);
+                    break;
+                }
                 if gt >= 0.0 {
                     best = (theta, yt, et);
                     hi = theta;
@@ -292,7 +297,7 @@ fn run_stage(
                     }
                     side = -1;
                 }
-                if gt.abs() < 1e-6 || (hi - lo) * h < 1e-6 {
+                if (hi - lo) * h < 1e-6 {
                     break;
                 }
             }
