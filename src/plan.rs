@@ -174,8 +174,13 @@ pub struct FlightPlan {
     pub default_threshold: f64,
 }
 
-/// Default RK4 step, s: see the convergence study in the README.
-pub const DEFAULT_TIME_STEP_S: f64 = 2.0;
+/// Default RK4 step, s, set by the convergence study (docs/convergence.md,
+/// `cargo run --release --example convergence`, checked by `tests/convergence.rs`): on the
+/// starter plan with the thermal model on, halving 4 s moves the landing by millimetres by day
+/// and by night (criterion: < 50 m). The limit is not accuracy but the stability of RK4 on the
+/// film temperature (time constant ≈ 2.7 s high up): the daytime flight goes unstable from about
+/// 9 s, so 4 s keeps a factor of about two.
+pub const DEFAULT_TIME_STEP_S: f64 = 4.0;
 /// Default limit on a member's flight time, s (6 h; a latex flight lasts 2–4 h).
 pub const DEFAULT_MAX_DURATION_S: f64 = 6.0 * 3600.0;
 

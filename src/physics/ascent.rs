@@ -5,21 +5,41 @@
 //!
 //! With the thermal model off the gas is at the air temperature whatever the state says (the
 //! integrator starts the temperatures at ambient and their rates stay zero).
+//!
+//! Cost: an ascent is one member's and is evaluated thousands of times, so it keeps a small
+//! cache of what changes slowly or not at all between evaluations (see [`EvalCache`]): the solar
+//! ephemeris at the minute nodes around the time (interpolated, [`SunTable`]) and the default
+//! ground temperature of the terrain height. Both are functions of the time and the terrain
+//! alone, so `rates()` stays a pure function of (state, conditions); the interpolated ephemeris
+//! moves sin(elevation) by less than 1e-8 (tested). The cache is behind a mutex that is only
+//! tried, so an ascent shared between threads is still correct (a contended evaluation computes
+//! everything afresh).
 
-use crate::atmosphere::air_viscosity_pa_s;
+use std::sync::Mutex;
+
 use crate::flight::{Conditions, FlightState, VerticalModel, VerticalRates};
 
 use super::balloon::{Canopy, canopy};
 use super::drag::{DragModel, terminal_speed};
 use super::gas::GasProperties;
-use super::sun::sun_position;
+use super::sun::{SunTable, sun_position};
 use super::thermal::{
-    CanopyState, FilmProperties, HeatFlows, film_temperature_rate_k_per_s,
-    gas_temperature_rate_k_per_s, heat_flows, radiation_environment,
+    CanopyState, FilmProperties, HeatFlows, default_ground_temperature_k,
+    film_temperature_rate_k_per_s, gas_temperature_rate_k_per_s, heat_flows,
+    radiation_environment_with_ground, sutherland_air_viscosity_pa_s,
 };
 
+/// What one ascent remembers between evaluations (only to save work: see the module doc).
+#[derive(Debug, Default)]
+struct EvalCache {
+    /// Solar ephemeris nodes.
+    sun: SunTable,
+    /// (terrain height m, its default ground temperature K).
+    ground: Option<(f64, f64)>,
+}
+
 /// The ascent of one member.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Debug)]
 pub struct PhysicalAscent {
     gas: &'static GasProperties,
     gas_mass_kg: f64,
@@ -30,6 +50,31 @@ pub struct PhysicalAscent {
     burst_diameter_m: f64,
     /// The film, when the thermal model is on.
     film: Option<FilmProperties>,
+    cache: Mutex<EvalCache>,
+}
+
+impl Clone for PhysicalAscent {
+    /// The same ascent with an empty cache.
+    fn clone(&self) -> Self {
+        PhysicalAscent {
+            cache: Mutex::new(EvalCache::default()),
+            ..*self
+        }
+    }
+}
+
+impl PartialEq for PhysicalAscent {
+    /// The same parameters (the cache is not compared).
+    fn eq(&self, other: &Self) -> bool {
+        std::ptr::eq(self.gas, other.gas)
+            && self.gas_mass_kg == other.gas_mass_kg
+            && self.balloon_mass_kg == other.balloon_mass_kg
+            && self.payload_mass_kg == other.payload_mass_kg
+            && self.drag == other.drag
+            && self.drag_scale == other.drag_scale
+            && self.burst_diameter_m == other.burst_diameter_m
+            && self.film == other.film
+    }
 }
 
 /// Everything [`PhysicalAscent`] computes at one point, for diagnostics and the trajectory file.
@@ -70,6 +115,7 @@ impl PhysicalAscent {
             drag_scale,
             burst_diameter_m,
             film,
+            cache: Mutex::new(EvalCache::default()),
         }
     }
 
@@ -136,6 +182,8 @@ impl PhysicalAscent {
         if !physical {
             return out;
         }
+        // The cache, when no other thread holds it (see the module doc).
+        let mut cache = self.cache.try_lock().ok();
         // eq 19 with C_d(Re(w)).
         let net_force_n =
             crate::atmosphere::G0 * (air.density_kg_m3 * c.volume_m3 - self.system_mass_kg());
@@ -146,15 +194,40 @@ impl PhysicalAscent {
             air.density_kg_m3,
             c.radius_m,
             c.area_m2,
-            air_viscosity_pa_s(air.temperature_k),
+            sutherland_air_viscosity_pa_s(air.temperature_k),
         );
         out.net_force_n = net_force_n;
         out.reynolds = w.reynolds;
         out.cd = w.cd;
         out.rates.vertical_speed_mps = w.speed_mps;
         if let Some(film) = &self.film {
-            let sun = sun_position(at.time_unix_s, state.lat_deg, state.lon_deg);
-            let rad = radiation_environment(&sun, state.alt_m, air, &at.surface);
+            let (sun, ground_t) = match cache.as_mut() {
+                Some(k) => {
+                    let sun = k.sun.position(at.time_unix_s, state.lat_deg, state.lon_deg);
+                    let ground_t = match at.surface.ground_temperature_k {
+                        Some(t) if t.is_finite() && t > 0.0 => t,
+                        _ => {
+                            let terrain = at.surface.terrain_m;
+                            match k.ground {
+                                Some((z, t)) if z == terrain => t,
+                                _ => {
+                                    let t = default_ground_temperature_k(terrain);
+                                    k.ground = Some((terrain, t));
+                                    t
+                                }
+                            }
+                        }
+                    };
+                    (sun, ground_t)
+                }
+                None => (
+                    sun_position(at.time_unix_s, state.lat_deg, state.lon_deg),
+                    super::thermal::ground_temperature_k(&at.surface),
+                ),
+            };
+            drop(cache);
+            let rad =
+                radiation_environment_with_ground(&sun, state.alt_m, air, &at.surface, ground_t);
             let canopy_state = CanopyState {
                 radius_m: c.radius_m,
                 airspeed_mps: w.speed_mps,

@@ -41,12 +41,31 @@ pub fn canopy(
     pressure_pa: f64,
 ) -> Canopy {
     let volume_m3 = gas_mass_kg * gas.gas_constant_j_per_kg_k * gas_temperature_k / pressure_pa;
-    let radius_m = (3.0 * volume_m3 / (4.0 * PI)).cbrt();
+    let radius_m = cube_root(3.0 * volume_m3 / (4.0 * PI));
     Canopy {
         volume_m3,
         radius_m,
         area_m2: PI * radius_m * radius_m,
     }
+}
+
+/// ∛x for the canopy radius: `f64::cbrt` is a software routine that cost a tenth of a
+/// full-physics member; this is a bit-level first guess (≈ 3 % off: the exponent divided by three)
+/// and three Halley steps y ← y (y³ + 2x)/(2y³ + x), which converge cubically (3e-2 → 3e-5 →
+/// 3e-14 → rounding), so the result is within 2 ulp of `cbrt` (tested). Zero, negative, NaN
+/// and infinite inputs go to `cbrt`.
+pub fn cube_root(x: f64) -> f64 {
+    if !(x.is_normal() && x > 0.0) {
+        return x.cbrt();
+    }
+    // Dividing the bits by three divides the exponent by three; the constant restores the bias
+    // (1023 − 1023/3 in the exponent field, tuned for the mantissa; W. Kahan's cbrt seed).
+    let mut y = f64::from_bits(x.to_bits() / 3 + 0x2a9f_7893_782d_a1ce);
+    for _ in 0..3 {
+        let y3 = y * y * y;
+        y *= (y3 + 2.0 * x) / (2.0 * y3 + x);
+    }
+    y
 }
 
 /// Gas mass from a neck lift (kg, payload detached, gas at ambient): m_g = (L_neck + m_b) /
@@ -357,5 +376,27 @@ impl PhysicalBalloon {
                 "off (gas at ambient temperature)"
             }
         )
+    }
+
+}
+
+#[cfg(test)]
+mod cube_root_tests {
+    use super::cube_root;
+
+    #[test]
+    fn cube_root_matches_cbrt() {
+        let mut x = 1e-9;
+        while x < 1e9 {
+            for f in [1.0, 1.234_567, 2.718_281_8, 5.5, 7.999_999] {
+                let v = x * f;
+                let (a, b) = (cube_root(v), v.cbrt());
+                assert!((a - b).abs() <= 4.5e-16 * b, "{v}: {a} vs {b}");
+            }
+            x *= 8.0;
+        }
+        assert_eq!(cube_root(27.0), 3.0);
+        assert_eq!(cube_root(0.0), 0.0);
+        assert!(cube_root(-8.0) == -2.0 && cube_root(f64::NAN).is_nan());
     }
 }

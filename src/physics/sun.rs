@@ -44,9 +44,25 @@ impl SunPosition {
     }
 }
 
-/// Solar position at a Unix time (s, UTC taken as UT; ΔT ≈ 70 s is below the method's accuracy),
-/// latitude (° N) and longitude (° E).
-pub fn sun_position(time_unix_s: f64, lat_deg: f64, lon_deg: f64) -> SunPosition {
+/// The part of the solar position that depends on the time only (declination, equation of time,
+/// Earth–Sun distance): it changes by less than 0.0003° (declination) and 0.02 s (equation of
+/// time) in a minute, so [`SolarEphemeris::interpolate`] between nodes a minute apart reproduces
+/// it to far below the algorithm's 0.01° (tested).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SolarEphemeris {
+    /// Sine of the declination.
+    pub sin_declination: f64,
+    /// Declination, radians.
+    pub declination_rad: f64,
+    /// Earth–Sun distance, AU.
+    pub distance_au: f64,
+    /// Equation of time, minutes (apparent − mean solar time).
+    pub equation_of_time_min: f64,
+}
+
+/// The time-only part of the solar position at a Unix time (s, UTC taken as UT; ΔT ≈ 70 s is
+/// below the method's accuracy).
+pub fn solar_ephemeris(time_unix_s: f64) -> SolarEphemeris {
     let d2r = PI / 180.0;
     // Julian day and Julian century from J2000.0 (Meeus eq 7.1 via the Unix epoch, JD 2440587.5).
     let jd = time_unix_s / 86_400.0 + 2_440_587.5;
@@ -76,7 +92,6 @@ pub fn sun_position(time_unix_s: f64, lat_deg: f64, lon_deg: f64) -> SunPosition
         23.0 + (26.0 + (21.448 - t * (46.815 + t * (0.000_59 - t * 0.001_813))) / 60.0) / 60.0;
     let (s_eps, c_eps) = ((eps0 + 0.002_56 * c_omega) * d2r).sin_cos();
     let sin_decl = s_eps * lambda.sin();
-    let cos_decl = (1.0 - sin_decl * sin_decl).max(0.0).sqrt();
     // Equation of time, minutes (Meeus 28.3, NOAA form); y = tan²(ε/2) = (1 − cos ε)/(1 + cos ε).
     let y = (1.0 - c_eps) / (1.0 + c_eps);
     let (s_2l0, c_2l0) = (2.0 * l0 * d2r).sin_cos();
@@ -84,21 +99,90 @@ pub fn sun_position(time_unix_s: f64, lat_deg: f64, lon_deg: f64) -> SunPosition
     let eot_rad = y * s_2l0 - 2.0 * e * s_m + 4.0 * e * y * s_m * c_2l0
         - 0.5 * y * y * sin_4l0
         - 1.25 * e * e * sin_2m;
-    let equation_of_time_min = 4.0 * eot_rad / d2r;
-    // True solar time (minutes) and hour angle HA = TST/4 − 180° (cos is periodic, so TST needs
-    // no second reduction).
-    let minutes_of_day = (time_unix_s / 60.0).rem_euclid(1440.0);
-    let true_solar_min = minutes_of_day + equation_of_time_min + 4.0 * lon_deg;
-    let cos_hour_angle = ((true_solar_min / 4.0 - 180.0) * d2r).cos();
-    let (s_lat, c_lat) = (lat_deg * d2r).sin_cos();
-    let cos_zenith = (s_lat * sin_decl + c_lat * cos_decl * cos_hour_angle).clamp(-1.0, 1.0);
-    let declination = sin_decl.asin();
-    SunPosition {
-        sin_elevation: cos_zenith,
-        declination_rad: declination,
+    SolarEphemeris {
+        sin_declination: sin_decl,
+        declination_rad: sin_decl.asin(),
         distance_au,
-        equation_of_time_min,
+        equation_of_time_min: 4.0 * eot_rad / d2r,
     }
+}
+
+impl SolarEphemeris {
+    /// Linear interpolation between two ephemerides, `f` = 0 at `self`, 1 at `other`.
+    pub fn interpolate(&self, other: &SolarEphemeris, f: f64) -> SolarEphemeris {
+        let lerp = |a: f64, b: f64| a + f * (b - a);
+        SolarEphemeris {
+            sin_declination: lerp(self.sin_declination, other.sin_declination),
+            declination_rad: lerp(self.declination_rad, other.declination_rad),
+            distance_au: lerp(self.distance_au, other.distance_au),
+            equation_of_time_min: lerp(self.equation_of_time_min, other.equation_of_time_min),
+        }
+    }
+
+    /// The Sun's position seen from a place at a time (this ephemeris should be the time's).
+    pub fn position(&self, time_unix_s: f64, lat_deg: f64, lon_deg: f64) -> SunPosition {
+        let d2r = PI / 180.0;
+        let sin_decl = self.sin_declination;
+        let cos_decl = (1.0 - sin_decl * sin_decl).max(0.0).sqrt();
+        // True solar time (minutes) and hour angle HA = TST/4 − 180° (cos is periodic, so TST
+        // needs no second reduction).
+        // Seconds into the UTC day with `floor` (not `rem_euclid`, whose fmod costs more than the
+        // rest of this function); the same value for the finite times of a flight.
+        let seconds_of_day = time_unix_s - (time_unix_s / 86_400.0).floor() * 86_400.0;
+        let minutes_of_day = seconds_of_day / 60.0;
+        let true_solar_min = minutes_of_day + self.equation_of_time_min + 4.0 * lon_deg;
+        let cos_hour_angle = ((true_solar_min / 4.0 - 180.0) * d2r).cos();
+        let (s_lat, c_lat) = (lat_deg * d2r).sin_cos();
+        let cos_zenith = (s_lat * sin_decl + c_lat * cos_decl * cos_hour_angle).clamp(-1.0, 1.0);
+        SunPosition {
+            sin_elevation: cos_zenith,
+            declination_rad: self.declination_rad,
+            distance_au: self.distance_au,
+            equation_of_time_min: self.equation_of_time_min,
+        }
+    }
+}
+
+/// Spacing of the ephemeris nodes [`SunTable`] interpolates between, s.
+pub const EPHEMERIS_NODE_SPACING_S: f64 = 60.0;
+
+/// The solar ephemeris at the two nodes (multiples of [`EPHEMERIS_NODE_SPACING_S`]) around the
+/// last time asked for: a flight asks for thousands of times within each minute, and this
+/// computes the ephemeris twice a minute instead of at every one.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct SunTable {
+    nodes: Option<(f64, SolarEphemeris, SolarEphemeris)>,
+}
+
+impl SunTable {
+    /// The Sun's position, with the ephemeris interpolated between the nodes around the time.
+    pub fn position(&mut self, time_unix_s: f64, lat_deg: f64, lon_deg: f64) -> SunPosition {
+        if !time_unix_s.is_finite() {
+            return sun_position(time_unix_s, lat_deg, lon_deg);
+        }
+        let start = (time_unix_s / EPHEMERIS_NODE_SPACING_S).floor() * EPHEMERIS_NODE_SPACING_S;
+        let (t0, e0, e1) = match self.nodes {
+            Some(n) if n.0 == start => n,
+            Some((t0, _, e1)) if t0 + EPHEMERIS_NODE_SPACING_S == start => {
+                (start, e1, solar_ephemeris(start + EPHEMERIS_NODE_SPACING_S))
+            }
+            _ => (
+                start,
+                solar_ephemeris(start),
+                solar_ephemeris(start + EPHEMERIS_NODE_SPACING_S),
+            ),
+        };
+        self.nodes = Some((t0, e0, e1));
+        let f = (time_unix_s - t0) / EPHEMERIS_NODE_SPACING_S;
+        e0.interpolate(&e1, f)
+            .position(time_unix_s, lat_deg, lon_deg)
+    }
+}
+
+/// Solar position at a Unix time (s, UTC taken as UT; ΔT ≈ 70 s is below the method's accuracy),
+/// latitude (° N) and longitude (° E).
+pub fn sun_position(time_unix_s: f64, lat_deg: f64, lon_deg: f64) -> SunPosition {
+    solar_ephemeris(time_unix_s).position(time_unix_s, lat_deg, lon_deg)
 }
 
 #[cfg(test)]
@@ -176,5 +260,37 @@ mod tests {
             "{}",
             a.solar_flux_w_m2()
         );
+    }
+
+    /// The interpolated table agrees with the direct computation to far below the method's
+    /// accuracy (0.01°) over a day, at every second of a sample of minutes.
+    #[test]
+    fn interpolated_ephemeris_matches_the_direct_one() {
+        let mut table = SunTable::default();
+        let t0 = unix(2024, 6, 21, 0, 0) + 0.25;
+        let mut worst = 0.0f64;
+        for k in 0..86_400 {
+            let t = t0 + f64::from(k) * 1.0;
+            if k % 600 > 120 {
+                continue;
+            }
+            let (lat, lon) = (39.0 + 1e-5 * f64::from(k % 7), -76.9);
+            let a = table.position(t, lat, lon);
+            let b = sun_position(t, lat, lon);
+            worst = worst.max((a.sin_elevation - b.sin_elevation).abs());
+            assert!((a.distance_au - b.distance_au).abs() < 1e-10);
+            assert!((a.equation_of_time_min - b.equation_of_time_min).abs() < 1e-6);
+            assert!((a.declination_rad - b.declination_rad).abs() < 1e-9);
+        }
+        // 1e-8 in sin(elevation) is about 6e-7°.
+        assert!(worst < 1e-8, "{worst}");
+        // Going back in time and jumping ahead recompute the nodes.
+        let back = table.position(t0, 39.0, -76.9);
+        assert!((back.sin_elevation - sun_position(t0, 39.0, -76.9).sin_elevation).abs() < 1e-8);
+        // At a node the interpolation is the direct computation.
+        let node = t0 - 0.25;
+        assert_eq!(table.position(node, 39.0, -76.9), sun_position(node, 39.0, -76.9));
+        let later = node + 7.0 * 86_400.0;
+        assert_eq!(table.position(later, 39.0, -76.9), sun_position(later, 39.0, -76.9));
     }
 }

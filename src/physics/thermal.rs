@@ -122,6 +122,13 @@ pub fn air_thermal_conductivity_w_per_m_k(temperature_k: f64) -> f64 {
         / (temperature_k + 245.4 * (-12.0 * std::f64::consts::LN_10 / temperature_k).exp())
 }
 
+/// Dynamic viscosity of air, Pa·s: Sutherland's law as USSA 1976 eq 51 gives it,
+/// μ = 1.458e-6 T^1.5 / (T + 110.4) — [`crate::atmosphere::air_viscosity_pa_s`] with T^1.5 as
+/// T·√T (the same formula, a few ulp apart, without `powf`).
+pub fn sutherland_air_viscosity_pa_s(temperature_k: f64) -> f64 {
+    1.458e-6 * temperature_k * temperature_k.sqrt() / (temperature_k + 110.4)
+}
+
 /// Direct-beam atmospheric transmissivity from the air mass (Farley 2005):
 /// m = (p/p₀)[√(1229 + (614 sin e)²) − 614 sin e] (m = 1 for the Sun overhead at sea level,
 /// ≈ 35 at the horizon), τ_atm = ½(e^(−0.65 m) + e^(−0.095 m)).
@@ -167,6 +174,15 @@ pub struct Radiation {
     pub earth_view_fraction: f64,
 }
 
+/// The ground temperature the infrared of eq 9 comes from: the weather's when present, else
+/// [`default_ground_temperature_k`] at the terrain height, K.
+pub fn ground_temperature_k(surface: &SurfaceState) -> f64 {
+    surface
+        .ground_temperature_k
+        .filter(|t| t.is_finite() && *t > 0.0)
+        .unwrap_or_else(|| default_ground_temperature_k(surface.terrain_m))
+}
+
 /// The radiation environment from the Sun's position, the air and the ground (eqs 7–10).
 /// Albedo and ground temperature come from `surface` when present, else [`DEFAULT_ALBEDO`] and
 /// [`default_ground_temperature_k`].
@@ -176,15 +192,23 @@ pub fn radiation_environment(
     air: &AirState,
     surface: &SurfaceState,
 ) -> Radiation {
+    radiation_environment_with_ground(sun, alt_m, air, surface, ground_temperature_k(surface))
+}
+
+/// [`radiation_environment`] with the ground temperature (K, see [`ground_temperature_k`])
+/// already known.
+pub fn radiation_environment_with_ground(
+    sun: &SunPosition,
+    alt_m: f64,
+    air: &AirState,
+    surface: &SurfaceState,
+    ground_t: f64,
+) -> Radiation {
     let sin_el = sun.sin_elevation;
     let albedo = surface
         .albedo
         .filter(|a| a.is_finite())
         .map_or(DEFAULT_ALBEDO, |a| a.clamp(0.0, 1.0));
-    let ground_t = surface
-        .ground_temperature_k
-        .filter(|t| t.is_finite() && *t > 0.0)
-        .unwrap_or_else(|| default_ground_temperature_k(surface.terrain_m));
     let (direct, reflected) = if sin_el > 0.0 {
         let i_s = sun.solar_flux_w_m2();
         let tau = direct_transmissivity(air.pressure_pa, sin_el);
@@ -253,7 +277,7 @@ pub fn natural_nusselt(rayleigh: f64) -> f64 {
 
 /// Forced-convection Nusselt number of a sphere, Nu = 2 + 0.47 Re^½ Pr^⅓ (Farley 2005).
 pub fn forced_nusselt(reynolds: f64, prandtl: f64) -> f64 {
-    2.0 + 0.47 * reynolds.max(0.0).sqrt() * prandtl.cbrt()
+    2.0 + 0.47 * reynolds.max(0.0).sqrt() * super::balloon::cube_root(prandtl)
 }
 
 /// Rayleigh number Ra = g β |ΔT| D³ Pr / ν² with β = 1/T (ideal gas).
@@ -273,7 +297,7 @@ fn rayleigh(
 pub fn air_convection_coefficient(air: &AirState, state: &CanopyState) -> f64 {
     let t = air.temperature_k;
     let d = 2.0 * state.radius_m;
-    let mu = crate::atmosphere::air_viscosity_pa_s(t);
+    let mu = sutherland_air_viscosity_pa_s(t);
     let k = air_thermal_conductivity_w_per_m_k(t);
     let pr = AIR_CP_J_PER_KG_K * mu / k;
     let nu = mu / air.density_kg_m3;
@@ -480,5 +504,16 @@ mod tests {
             let eq6 = q / (gas.cv_j_per_kg_k * m) + (1.0 - gas.gamma) * tg / v * v_dot;
             assert!((x - eq6).abs() < 1e-12, "{} {x} {eq6}", gas.name);
         }
+    }
+
+    #[test]
+    fn fast_viscosity_is_the_1976_formula() {
+        for t in [150.0, 186.87, 216.65, 250.0, 288.15, 320.0] {
+            let a = sutherland_air_viscosity_pa_s(t);
+            let b = crate::atmosphere::air_viscosity_pa_s(t);
+            assert!((a - b).abs() < 1e-14 * b, "{t} {a} {b}");
+        }
+        // USSA 1976 table: μ(288.15 K) = 1.7894e-5 Pa s.
+        assert!((sutherland_air_viscosity_pa_s(288.15) - 1.7894e-5).abs() < 1e-9);
     }
 }

@@ -1,0 +1,88 @@
+//! The default RK4 step meets the convergence criterion of the study (docs/convergence.md,
+//! `examples/convergence.rs`): on the starter plan `templates/flight.toml` (physical profile,
+//! thermal model on, built-in weather), flown nominally, halving `DEFAULT_TIME_STEP_S` moves the
+//! landing by less than 50 m, for a daytime and a night launch. Deterministic (no timing).
+
+use std::path::Path;
+
+use habrisk::assess::{launch_site, load_weather, profile_models};
+use habrisk::ensemble::{EnsembleSpec, NoZones, nominal_track};
+use habrisk::flight::integrator::FlightResult;
+use habrisk::outcome::FlightStatus;
+use habrisk::plan::{DEFAULT_TIME_STEP_S, FlightPlan};
+
+/// Great-circle distance (Haversine) on the integrator's sphere, m.
+fn haversine_m(lat1: f64, lon1: f64, lat2: f64, lon2: f64) -> f64 {
+    let (p1, p2) = (lat1.to_radians(), lat2.to_radians());
+    let a = ((p2 - p1) / 2.0).sin().powi(2)
+        + p1.cos() * p2.cos() * ((lon2 - lon1).to_radians() / 2.0).sin().powi(2);
+    2.0 * habrisk::atmosphere::R_EARTH * a.sqrt().min(1.0).asin()
+}
+
+fn starter_plan(launch: &str) -> FlightPlan {
+    let mut plan = FlightPlan::load(Path::new("templates/flight.toml")).expect("starter plan");
+    plan.launch.time = launch.parse().expect("time");
+    assert!(plan.thermal_enabled);
+    plan
+}
+
+fn fly(plan: &FlightPlan, dt: f64) -> (FlightResult, Vec<habrisk::flight::integrator::TrackPoint>) {
+    let weather = load_weather(plan, &[]).expect("weather");
+    let (models, _) = profile_models(plan, weather.as_ref()).expect("models");
+    let spec = EnsembleSpec {
+        weather: weather.as_ref(),
+        models: models.as_ref(),
+        zones: &NoZones,
+        uncertainty: &plan.uncertainty,
+        seed: plan.seed,
+        launch: launch_site(plan),
+        time_step_s: dt,
+        max_duration_s: plan.flight.max_duration_s,
+        keep_paths_below: 0,
+        keep_every_s: 0.0,
+    };
+    nominal_track(&spec).expect("covered launch")
+}
+
+fn check(launch: &str) {
+    let plan = starter_plan(launch);
+    let (a, _) = fly(&plan, DEFAULT_TIME_STEP_S);
+    let (b, track) = fly(&plan, DEFAULT_TIME_STEP_S / 2.0);
+    assert_eq!(a.status, FlightStatus::Landed);
+    assert_eq!(b.status, FlightStatus::Landed);
+    let shift = haversine_m(
+        a.end.point.lat_deg,
+        a.end.point.lon_deg,
+        b.end.point.lat_deg,
+        b.end.point.lon_deg,
+    );
+    eprintln!("{launch}: landing moves {shift:.3} m when {DEFAULT_TIME_STEP_S} s halves");
+    assert!(shift < 50.0, "{launch}: {shift} m");
+    // The burst is located inside its step: the balloon is then at its burst diameter.
+    let burst = b.burst.expect("burst");
+    let d = habrisk::physics::balloons::lookup("k3000")
+        .expect("k3000")
+        .burst_diameter_m;
+    let at_burst = track
+        .iter()
+        .find(|p| p.state.t_s == burst.state.t_s)
+        .expect("burst point in the track");
+    assert!(
+        (2.0 * at_burst.radius_m - d).abs() < 1e-4,
+        "{} vs {d}",
+        2.0 * at_burst.radius_m
+    );
+    // Burst altitudes agree to well under a step's climb (the event is not quantised to steps).
+    let burst_a = a.burst.expect("burst").point.alt_m;
+    assert!((burst_a - burst.point.alt_m).abs() < 1.0, "{burst_a} vs {}", burst.point.alt_m);
+}
+
+#[test]
+fn halving_the_default_step_moves_a_daytime_landing_less_than_50_m() {
+    check("2026-05-02T14:00:00Z");
+}
+
+#[test]
+fn halving_the_default_step_moves_a_night_landing_less_than_50_m() {
+    check("2026-05-02T04:00:00Z");
+}
