@@ -103,7 +103,10 @@ fn bench_member(c: &mut Criterion) {
     use habrisk::geofence::{ZoneIndex, ZoneSet};
     use std::path::{Path, PathBuf};
     let plan = habrisk::plan::FlightPlan::load(Path::new("templates/flight.toml")).expect("plan");
-    assert!(plan.thermal_enabled, "the starter plan has the thermal model on");
+    assert!(
+        plan.thermal_enabled,
+        "the starter plan has the thermal model on"
+    );
     let weather = habrisk::assess::load_weather(&plan, &[]).expect("weather");
     let (models, _) = habrisk::assess::profile_models(&plan, weather.as_ref()).expect("models");
     let zones = ZoneSet::load(&[PathBuf::from("zones")]).expect("zones");

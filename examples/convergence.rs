@@ -88,19 +88,17 @@ fn main() -> habrisk::Result<()> {
             .map(|&dt| fly(&plan, dt))
             .collect::<habrisk::Result<_>>()?;
         println!(
-            "\n{label} launch {time}, thermal {}:",
+            "\n{label} launch {time}, thermal {}:\n",
             if plan.thermal_enabled { "on" } else { "off" }
         );
         println!(
-            "| dt (s) | landing lat (°N) | landing lon (°E) | burst alt (m) | flight time (s) | shift vs dt/2 (m) | wall (ms) |"
+            "| dt (s) | landing lat (°N) | landing lon (°E) | burst alt (m) | flight time (s) | shift vs next row (m) | wall (ms) |"
         );
         println!("|---:|---:|---:|---:|---:|---:|---:|");
         for (i, r) in rows.iter().enumerate() {
-            let shift = rows
-                .get(i + 1)
-                .map_or("—".to_string(), |n| {
-                    format!("{:.3}", haversine_m(r.lat, r.lon, n.lat, n.lon))
-                });
+            let shift = rows.get(i + 1).map_or("—".to_string(), |n| {
+                format!("{:.3}", haversine_m(r.lat, r.lon, n.lat, n.lon))
+            });
             println!(
                 "| {} | {:.7} | {:.7} | {:.2} | {:.2} | {} | {:.1} |",
                 r.dt,

@@ -74,7 +74,11 @@ fn check(launch: &str) {
     );
     // Burst altitudes agree to well under a step's climb (the event is not quantised to steps).
     let burst_a = a.burst.expect("burst").point.alt_m;
-    assert!((burst_a - burst.point.alt_m).abs() < 1.0, "{burst_a} vs {}", burst.point.alt_m);
+    assert!(
+        (burst_a - burst.point.alt_m).abs() < 1.0,
+        "{burst_a} vs {}",
+        burst.point.alt_m
+    );
 }
 
 #[test]

@@ -377,7 +377,6 @@ impl PhysicalBalloon {
             }
         )
     }
-
 }
 
 #[cfg(test)]
@@ -388,7 +387,7 @@ mod cube_root_tests {
     fn cube_root_matches_cbrt() {
         let mut x = 1e-9;
         while x < 1e9 {
-            for f in [1.0, 1.234_567, 2.718_281_8, 5.5, 7.999_999] {
+            for f in [1.0, 1.234_567, 2.6, 5.5, 7.999_999] {
                 let v = x * f;
                 let (a, b) = (cube_root(v), v.cbrt());
                 assert!((a - b).abs() <= 4.5e-16 * b, "{v}: {a} vs {b}");

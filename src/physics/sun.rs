@@ -289,8 +289,14 @@ mod tests {
         assert!((back.sin_elevation - sun_position(t0, 39.0, -76.9).sin_elevation).abs() < 1e-8);
         // At a node the interpolation is the direct computation.
         let node = t0 - 0.25;
-        assert_eq!(table.position(node, 39.0, -76.9), sun_position(node, 39.0, -76.9));
+        assert_eq!(
+            table.position(node, 39.0, -76.9),
+            sun_position(node, 39.0, -76.9)
+        );
         let later = node + 7.0 * 86_400.0;
-        assert_eq!(table.position(later, 39.0, -76.9), sun_position(later, 39.0, -76.9));
+        assert_eq!(
+            table.position(later, 39.0, -76.9),
+            sun_position(later, 39.0, -76.9)
+        );
     }
 }
