@@ -181,6 +181,11 @@ pub struct FlightPlan {
 /// film temperature (time constant ≈ 2.7 s high up): the daytime flight goes unstable from about
 /// 9 s, so 4 s keeps a factor of about two.
 pub const DEFAULT_TIME_STEP_S: f64 = 4.0;
+/// Largest RK4 step accepted for the physical profile with the thermal model on, s: the
+/// convergence study finds the film temperature's RK4 integration unstable from about 9 s (the
+/// landing 7 m off at 9 s, 945 m at 10 s, no burst at all at 16 s), so habrisk refuses steps
+/// that could be there rather than report a wrong flight.
+pub const MAX_THERMAL_TIME_STEP_S: f64 = 6.0;
 /// Default limit on a member's flight time, s (6 h; a latex flight lasts 2–4 h).
 pub const DEFAULT_MAX_DURATION_S: f64 = 6.0 * 3600.0;
 
@@ -530,6 +535,17 @@ impl FlightPlan {
             )?,
         };
 
+        let thermal_enabled = raw.thermal.enabled.unwrap_or(true);
+        if profile == Profile::Physical && thermal_enabled && time_step_s > MAX_THERMAL_TIME_STEP_S
+        {
+            return Err(v.err(
+                "flight.time_step",
+                format!(
+                    "{time_step_s} s is too long with the thermal model on: RK4 on the film temperature is unstable above about 9 s (docs/convergence.md); use at most {MAX_THERMAL_TIME_STEP_S} s, or [thermal] enabled = false"
+                ),
+            ));
+        }
+
         // [decision]
         let confidence = match raw.decision.confidence {
             Some(c) if !(c > 0.5 && c < 1.0) => {
@@ -560,7 +576,7 @@ impl FlightPlan {
             balloon,
             payload_mass_kg,
             descent,
-            thermal_enabled: raw.thermal.enabled.unwrap_or(true),
+            thermal_enabled,
             weather,
             members,
             seed,
@@ -755,6 +771,32 @@ descent_rate = 5.0
 "#;
         let m = message(plan);
         assert!(m.contains("payload.mass") && m.contains("-1"), "{m}");
+    }
+
+    #[test]
+    fn an_unstable_thermal_step_is_refused() {
+        let plan = r#"
+[launch]
+time = "2024-01-01T01:00:00Z"
+latitude = 39.0
+longitude = -76.9
+[flight]
+time_step = 16.0
+[balloon]
+type = "k1500"
+neck_lift = 2.0
+[payload]
+mass = 1.0
+[parachute]
+descent_rate = 5.0
+"#;
+        let m = message(plan);
+        assert!(
+            m.contains("flight.time_step") && m.contains("unstable"),
+            "{m}"
+        );
+        let off = plan.replace("[payload]", "[thermal]\nenabled = false\n[payload]");
+        assert_eq!(parse(&off).unwrap().flight.time_step_s, 16.0);
     }
 
     #[test]
