@@ -38,6 +38,17 @@ pub const SAMPLE_PATHS: u64 = 100;
 
 /// Load the weather a plan names, or the files given on the command line instead.
 pub fn load_weather(plan: &FlightPlan, override_files: &[PathBuf]) -> Result<Box<dyn Weather>> {
+    load_weather_for_launches(plan, override_files, plan.launch.time_unix_s(), 0.0)
+}
+
+/// Load the weather for launches from `first_launch_unix_s` over `launch_span_s` seconds (a
+/// launch window): GRIB2 is cropped to cover every launch and the longest flight after the last.
+pub fn load_weather_for_launches(
+    plan: &FlightPlan,
+    override_files: &[PathBuf],
+    first_launch_unix_s: f64,
+    launch_span_s: f64,
+) -> Result<Box<dyn Weather>> {
     let spec = if override_files.is_empty() {
         plan.weather.clone()
     } else if override_files.len() == 1
@@ -65,12 +76,14 @@ pub fn load_weather(plan: &FlightPlan, override_files: &[PathBuf]) -> Result<Box
         }
         WeatherSpec::Sounding(path) => Box::new(Sounding::load(&path, flat_terrain)?),
         WeatherSpec::Grib(paths) => {
-            let crop = CropRegion::around_launch(
+            let mut crop = CropRegion::around_launch(
                 plan.launch.latitude_deg,
                 plan.launch.longitude_deg,
-                plan.launch.time_unix_s(),
+                first_launch_unix_s,
                 plan.flight.max_duration_s + 4.0 * plan.uncertainty.launch_time_s,
             );
+            // Later launches of a window: the same reach, later in time.
+            crop.time_end_unix_s += launch_span_s.max(0.0);
             Box::new(crate::weather::grib::load_gfs(&paths, Some(&crop), None)?)
         }
     })
@@ -345,6 +358,9 @@ pub struct Summary {
     pub confidence: f64,
     /// α/m: the one-sided level of each zone's bound (Bonferroni over the m zones).
     pub alpha_per_zone: f64,
+    /// The looks of `--until-decided` (absent for a fixed-size run).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub sequential: Option<SequentialSummary>,
     pub status: StatusCounts,
     pub zones: Vec<ZoneSummary>,
     /// Members that entered any restricted airspace.
@@ -362,6 +378,20 @@ pub struct Summary {
     pub version: String,
 }
 
+/// The looks of a sequential run (`--until-decided --max-members M`), as reported.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct SequentialSummary {
+    /// Looks taken (the run stopped at the first look where every zone was decided).
+    pub looks_taken: usize,
+    /// Looks fixed before the first member ran.
+    pub looks_planned: usize,
+    /// The ensemble size at every planned look.
+    pub looks: Vec<u64>,
+    /// α spent at each look: (1 − confidence)/L.
+    pub alpha_per_look: f64,
+    pub max_members: u64,
+}
+
 /// Settings of one assessment beyond the plan.
 #[derive(Clone, Debug, Default)]
 pub struct AssessSettings {
@@ -369,6 +399,8 @@ pub struct AssessSettings {
     pub seed: Option<u64>,
     pub confidence: Option<f64>,
     pub threads: Option<usize>,
+    /// `--until-decided --max-members M`: grow from `members` by doubling looks up to M.
+    pub until_decided_max: Option<u64>,
 }
 
 /// Everything an assessment produced.
@@ -389,7 +421,141 @@ pub fn zone_thresholds(zones: &ZoneSet, default_threshold: f64) -> Vec<f64> {
         .collect()
 }
 
-/// Run an assessment.
+/// The ensemble of a plan with its models, built once for every member set run on it.
+pub struct Prepared<'a> {
+    plan: &'a FlightPlan,
+    weather: &'a dyn Weather,
+    index: &'a ZoneIndex,
+    models: Box<dyn ProfileModels>,
+    profile: String,
+    seed: u64,
+}
+
+impl<'a> Prepared<'a> {
+    /// Check the launch is covered and build the profile's models.
+    pub fn new(
+        plan: &'a FlightPlan,
+        weather: &'a dyn Weather,
+        index: &'a ZoneIndex,
+        seed: u64,
+    ) -> Result<Prepared<'a>> {
+        check_launch(plan, weather)?;
+        let (models, profile) = profile_models(plan, weather)?;
+        Ok(Prepared {
+            plan,
+            weather,
+            index,
+            models,
+            profile,
+            seed,
+        })
+    }
+
+    /// The ensemble specification (zones on, sample paths for the first [`SAMPLE_PATHS`]).
+    pub fn spec(&self) -> EnsembleSpec<'_> {
+        EnsembleSpec {
+            weather: self.weather,
+            models: self.models.as_ref(),
+            zones: self.index,
+            uncertainty: &self.plan.uncertainty,
+            seed: self.seed,
+            launch: launch_site(self.plan),
+            time_step_s: self.plan.flight.time_step_s,
+            max_duration_s: self.plan.flight.max_duration_s,
+            keep_paths_below: SAMPLE_PATHS,
+            keep_every_s: 30.0,
+        }
+    }
+
+    /// Run the given members (any order; outcomes come back in the order given).
+    pub fn run(
+        &self,
+        ids: &[u64],
+        threads: Option<usize>,
+        progress: &(dyn Fn(u64) + Sync),
+    ) -> Result<Vec<MemberOutcome>> {
+        ensemble::run(&self.spec(), ids, threads, progress)
+    }
+
+    /// The one-line description of the vehicle.
+    pub fn profile(&self) -> &str {
+        &self.profile
+    }
+
+    /// Tally the outcomes (in member order), fly the nominal flight and decide with `rule`.
+    pub fn finish(
+        &self,
+        zones: &ZoneSet,
+        outcomes: Vec<MemberOutcome>,
+        confidence: f64,
+        rule: &crate::stats::DecisionRule,
+        sequential: Option<SequentialSummary>,
+    ) -> Result<Assessment> {
+        let nominal = ensemble::nominal_track(&self.spec());
+        let tally = tally_of(zones, &outcomes);
+        let summary = summarize(
+            self.plan,
+            self.weather,
+            zones,
+            &tally,
+            &outcomes,
+            nominal.as_ref().map(|n| &n.0),
+            self.seed,
+            confidence,
+            rule,
+            sequential,
+            self.profile.clone(),
+        )?;
+        Ok(Assessment {
+            summary,
+            tally,
+            outcomes,
+            nominal_track: nominal.map(|n| n.1).unwrap_or_default(),
+            zone_ids: zones.zones.iter().map(|z| z.id.clone()).collect(),
+        })
+    }
+}
+
+/// The counts of a set of outcomes.
+pub fn tally_of(zones: &ZoneSet, outcomes: &[MemberOutcome]) -> Tally {
+    let kinds: Vec<ZoneKind> = zones.zones.iter().map(|z| z.kind).collect();
+    let mut tally = Tally::new(zones.zones.len());
+    for o in outcomes {
+        tally.add(o, &kinds);
+    }
+    tally
+}
+
+/// The decision's inputs from a tally.
+fn decision_counts(
+    zones: &ZoneSet,
+    thresholds: &[f64],
+    tally: &Tally,
+) -> (Vec<crate::stats::ZoneTally>, crate::stats::MemberCounts) {
+    let tallies = zones
+        .zones
+        .iter()
+        .zip(thresholds)
+        .enumerate()
+        .map(|(i, (z, &threshold))| crate::stats::ZoneTally {
+            threshold,
+            kind: z.kind,
+            entries: tally.entries.get(i).copied().unwrap_or(0),
+            landings: tally.landings.get(i).copied().unwrap_or(0),
+        })
+        .collect();
+    (
+        tallies,
+        crate::stats::MemberCounts {
+            members: tally.members,
+            unknown: tally.unknown(),
+            any_restricted: tally.any_restricted,
+        },
+    )
+}
+
+/// Run an assessment: a fixed ensemble, or sequential looks when
+/// `settings.until_decided_max` is set.
 pub fn assess(
     plan: &FlightPlan,
     weather: &dyn Weather,
@@ -398,49 +564,50 @@ pub fn assess(
     settings: &AssessSettings,
     progress: &(dyn Fn(u64) + Sync),
 ) -> Result<Assessment> {
-    check_launch(plan, weather)?;
-    let (models, profile) = profile_models(plan, weather)?;
     let members = settings.members.unwrap_or(plan.members);
     let seed = settings.seed.unwrap_or(plan.seed);
     let confidence = settings.confidence.unwrap_or(plan.confidence);
-    let spec = EnsembleSpec {
-        weather,
-        models: models.as_ref(),
-        zones: index,
-        uncertainty: &plan.uncertainty,
-        seed,
-        launch: launch_site(plan),
-        time_step_s: plan.flight.time_step_s,
-        max_duration_s: plan.flight.max_duration_s,
-        keep_paths_below: SAMPLE_PATHS,
-        keep_every_s: 30.0,
+    let prepared = Prepared::new(plan, weather, index, seed)?;
+    let Some(max) = settings.until_decided_max else {
+        let ids: Vec<u64> = (0..members).collect();
+        let outcomes = prepared.run(&ids, settings.threads, progress)?;
+        return prepared.finish(
+            zones,
+            outcomes,
+            confidence,
+            &crate::stats::DecisionRule::single_look(confidence),
+            None,
+        );
     };
-    let ids: Vec<u64> = (0..members).collect();
-    let outcomes = ensemble::run(&spec, &ids, settings.threads, progress)?;
-    let nominal = ensemble::nominal_track(&spec);
+    let looks = crate::stats::SequentialPlan::new(members, max)?;
+    let thresholds = zone_thresholds(zones, plan.default_threshold);
     let kinds: Vec<ZoneKind> = zones.zones.iter().map(|z| z.kind).collect();
+    let mut outcomes: Vec<MemberOutcome> = Vec::new();
     let mut tally = Tally::new(zones.zones.len());
-    for o in &outcomes {
-        tally.add(o, &kinds);
-    }
-    let summary = summarize(
-        plan,
-        weather,
+    let result = crate::stats::run_until_decided(&looks, confidence, None, |n| {
+        // Members are seeded by (seed, i): only the members new since the last look run.
+        let ids: Vec<u64> = (outcomes.len() as u64..n).collect();
+        let new = prepared.run(&ids, settings.threads, progress)?;
+        for o in &new {
+            tally.add(o, &kinds);
+        }
+        outcomes.extend(new);
+        Ok(decision_counts(zones, &thresholds, &tally))
+    })?;
+    let sequential = SequentialSummary {
+        looks_taken: result.looks_taken,
+        looks_planned: result.looks_planned,
+        looks: looks.looks().to_vec(),
+        alpha_per_look: looks.alpha_per_look(confidence),
+        max_members: max,
+    };
+    prepared.finish(
         zones,
-        &tally,
-        &outcomes,
-        nominal.as_ref().map(|n| &n.0),
-        seed,
-        confidence,
-        profile,
-    )?;
-    Ok(Assessment {
-        summary,
-        tally,
         outcomes,
-        nominal_track: nominal.map(|n| n.1).unwrap_or_default(),
-        zone_ids: zones.zones.iter().map(|z| z.id.clone()).collect(),
-    })
+        confidence,
+        &looks.rule(confidence, None),
+        Some(sequential),
+    )
 }
 
 /// The plan's launch as the ensemble takes it.
@@ -463,30 +630,13 @@ fn summarize(
     nominal: Option<&FlightResult>,
     seed: u64,
     confidence: f64,
+    rule: &crate::stats::DecisionRule,
+    sequential: Option<SequentialSummary>,
     profile: String,
 ) -> Result<Summary> {
     let thresholds = zone_thresholds(zones, plan.default_threshold);
-    let tallies: Vec<crate::stats::ZoneTally> = zones
-        .zones
-        .iter()
-        .zip(&thresholds)
-        .enumerate()
-        .map(|(i, (z, &threshold))| crate::stats::ZoneTally {
-            threshold,
-            kind: z.kind,
-            entries: tally.entries[i],
-            landings: tally.landings[i],
-        })
-        .collect();
-    let decided = crate::stats::decide(
-        &tallies,
-        crate::stats::MemberCounts {
-            members: tally.members,
-            unknown: tally.unknown(),
-            any_restricted: tally.any_restricted,
-        },
-        &crate::stats::DecisionRule::single_look(confidence),
-    )?;
+    let (tallies, counts) = decision_counts(zones, &thresholds, tally);
+    let decided = crate::stats::decide(&tallies, counts, rule)?;
     let zone_summaries = zones
         .zones
         .iter()
@@ -535,6 +685,7 @@ fn summarize(
         seed,
         confidence,
         alpha_per_zone: decided.alpha_per_test,
+        sequential,
         status: StatusCounts {
             landed: tally.landed,
             left_coverage: tally.left_coverage,

@@ -35,6 +35,25 @@ pub enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// The assessment for each launch slot of a window: table, window.csv, window.json,
+    /// window.pdf. Exit codes: 0 every slot GO, 3 none, 4 some, 2 bad input.
+    Window(WindowArgs),
+    /// Combine the folders of `assess --shard K/N` into the outputs of a single `assess`.
+    /// Exit codes as `assess`.
+    Merge {
+        /// The shard folders (every K of N exactly once).
+        #[arg(required = true)]
+        dirs: Vec<PathBuf>,
+        /// Output folder; refused if it exists, unless --force.
+        #[arg(long, value_name = "DIR")]
+        out: PathBuf,
+        /// Replace an existing output folder.
+        #[arg(long)]
+        force: bool,
+        /// Print the summary as JSON on stdout instead of the table.
+        #[arg(long)]
+        json: bool,
+    },
     /// Re-run an assessment from its manifest.json and confirm every output's hash.
     Verify {
         /// The output folder of an earlier `assess`.
@@ -78,6 +97,59 @@ pub struct AssessArgs {
     #[arg(long, value_name = "FILE")]
     pub basemap: Option<PathBuf>,
     /// Print the summary as JSON on stdout instead of the table.
+    #[arg(long)]
+    pub json: bool,
+    /// Add members in looks doubling from --members up to --max-members, with α split over
+    /// the looks, and stop at the first look where every zone is decided.
+    #[arg(long, requires = "max_members")]
+    pub until_decided: bool,
+    /// The largest ensemble of --until-decided (its last look).
+    #[arg(long, value_name = "M")]
+    pub max_members: Option<u64>,
+    /// Run only members i with i % N == K and write members.csv, shard.json (and paths.csv);
+    /// combine the shards with `habrisk merge`.
+    #[arg(long, value_name = "K/N")]
+    pub shard: Option<String>,
+}
+
+#[derive(Args, Debug)]
+pub struct WindowArgs {
+    /// The flight plan (TOML); its launch time is replaced by each slot's.
+    pub plan: PathBuf,
+    /// First launch time, RFC 3339 (e.g. 2026-05-02T12:00:00Z).
+    #[arg(long)]
+    pub from: String,
+    /// Last launch time, RFC 3339 (included when on the step).
+    #[arg(long)]
+    pub to: String,
+    /// Step between slots: 30m, 1h, 3600s, 1h30m.
+    #[arg(long)]
+    pub every: String,
+    /// Zone files or folders (GeoJSON); repeatable. Default: the shipped `zones/` folder.
+    #[arg(long = "zones", value_name = "PATH")]
+    pub zones: Vec<PathBuf>,
+    /// Weather files instead of the plan's; repeatable.
+    #[arg(long = "weather", value_name = "FILE")]
+    pub weather: Vec<PathBuf>,
+    /// Members per slot (overrides [ensemble] members).
+    #[arg(long)]
+    pub members: Option<u64>,
+    /// Random seed (overrides [ensemble] seed).
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// Confidence level (overrides [decision] confidence).
+    #[arg(long)]
+    pub confidence: Option<f64>,
+    /// Worker threads (default: all cores).
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// Output folder for window.csv, window.json, window.pdf; refused if it exists, unless --force.
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Replace an existing output folder.
+    #[arg(long)]
+    pub force: bool,
+    /// Print window.json on stdout instead of the table.
     #[arg(long)]
     pub json: bool,
 }

@@ -19,6 +19,12 @@ use crate::report::{
 };
 use crate::weather::Weather;
 
+mod shard;
+mod window;
+
+pub use shard::{SHARD_FILE, Shard, merge};
+pub use window::{WindowOptions, WindowRun, WindowSlot, parse_duration, window};
+
 /// The options of `habrisk assess`, as recorded in the manifest for `verify`.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct AssessOptions {
@@ -34,6 +40,14 @@ pub struct AssessOptions {
     pub template: Option<PathBuf>,
     pub basemap: Option<PathBuf>,
     pub command_line: Vec<String>,
+    /// `--until-decided`: sequential looks up to `max_members`.
+    #[serde(default)]
+    pub until_decided: bool,
+    #[serde(default)]
+    pub max_members: Option<u64>,
+    /// `--shard K/N`: run only the members i with i % N == K.
+    #[serde(default)]
+    pub shard: Option<Shard>,
 }
 
 /// What `assess` hands back to the command line.
@@ -75,8 +89,9 @@ fn default_out(plan: &Path) -> PathBuf {
     PathBuf::from("out").join(stem)
 }
 
-/// A progress bar on stderr (drawn only when stderr is a terminal).
-fn progress_bar(len: u64, show: bool) -> indicatif::ProgressBar {
+/// A progress bar on stderr counting `unit` (indicatif draws nothing when stderr is not a
+/// terminal).
+fn progress_bar(len: u64, show: bool, unit: &str) -> indicatif::ProgressBar {
     if !show {
         return indicatif::ProgressBar::hidden();
     }
@@ -84,9 +99,9 @@ fn progress_bar(len: u64, show: bool) -> indicatif::ProgressBar {
         Some(len),
         indicatif::ProgressDrawTarget::stderr(),
     );
-    if let Ok(style) = indicatif::ProgressStyle::with_template(
-        "{prefix} [{bar:40}] {pos}/{len} members ({per_sec}, {eta} left)",
-    ) {
+    if let Ok(style) = indicatif::ProgressStyle::with_template(&format!(
+        "{{prefix}} [{{bar:40}}] {{pos}}/{{len}} {unit} ({{per_sec}}, {{eta}} left)"
+    )) {
         bar.set_style(style.progress_chars("=> "));
     }
     bar.set_prefix("habrisk");
@@ -116,9 +131,17 @@ fn resolved(opts: &AssessOptions) -> AssessOptions {
     }
 }
 
-/// `habrisk assess`.
-pub fn assess(opts: &AssessOptions, show_progress: bool) -> Result<AssessRun> {
-    let opts = &resolved(opts);
+/// The inputs of an assessment, loaded.
+struct Loaded {
+    plan: FlightPlan,
+    zones: ZoneSet,
+    template: TemplateTexts,
+    basemap: Vec<geo::LineString<f64>>,
+    weather: Box<dyn Weather>,
+}
+
+/// Load everything `opts` (resolved) names.
+fn load_inputs(opts: &AssessOptions) -> Result<Loaded> {
     let plan = FlightPlan::load(&opts.plan)?;
     let zones = ZoneSet::load(&opts.zones)?;
     let template = match &opts.template {
@@ -130,6 +153,72 @@ pub fn assess(opts: &AssessOptions, show_progress: bool) -> Result<AssessRun> {
         None => Vec::new(),
     };
     let weather = assess::load_weather(&plan, &opts.weather)?;
+    Ok(Loaded {
+        plan,
+        zones,
+        template,
+        basemap,
+        weather,
+    })
+}
+
+/// The command-line checks shared by `assess` and its variants.
+fn check_options(opts: &AssessOptions) -> Result<()> {
+    if opts.until_decided && opts.max_members.is_none() {
+        return Err(Error::input(
+            "command line",
+            "--until-decided",
+            "needs --max-members M: the looks are fixed before the first member runs",
+        ));
+    }
+    if opts.max_members.is_some() && !opts.until_decided {
+        return Err(Error::input(
+            "command line",
+            "--max-members",
+            "only means something with --until-decided",
+        ));
+    }
+    if opts.until_decided && opts.shard.is_some() {
+        return Err(Error::input(
+            "command line",
+            "--shard",
+            "cannot be combined with --until-decided (the looks need every member's outcome): run fixed-size shards and merge them",
+        ));
+    }
+    if opts.members == Some(0) {
+        return Err(Error::input(
+            "command line",
+            "--members",
+            "need at least 1 member",
+        ));
+    }
+    if let Some(c) = opts.confidence
+        && !(c > 0.5 && c < 1.0)
+    {
+        return Err(Error::input(
+            "command line",
+            "--confidence",
+            format!("{c} is not between 0.5 and 1 (exclusive)"),
+        ));
+    }
+    Ok(())
+}
+
+/// `habrisk assess` (with `--shard K/N`: one slice of the members, see [`shard`]).
+pub fn assess(opts: &AssessOptions, show_progress: bool) -> Result<AssessRun> {
+    check_options(opts)?;
+    let opts = &resolved(opts);
+    let inputs = load_inputs(opts)?;
+    if opts.shard.is_some() {
+        return shard::run_shard(opts, inputs, show_progress);
+    }
+    let Loaded {
+        plan,
+        zones,
+        template,
+        basemap,
+        weather,
+    } = inputs;
     let out_target = opts.out.clone().unwrap_or_else(|| default_out(&opts.plan));
     // Refuse an existing folder before the long run, not after.
     let out = OutputDir::create(&out_target, opts.force)?;
@@ -139,6 +228,7 @@ pub fn assess(opts: &AssessOptions, show_progress: bool) -> Result<AssessRun> {
         seed: opts.seed,
         confidence: opts.confidence,
         threads: opts.threads,
+        until_decided_max: opts.max_members.filter(|_| opts.until_decided),
     };
     let members = settings.members.unwrap_or(plan.members);
     if members == 0 {
@@ -148,21 +238,31 @@ pub fn assess(opts: &AssessOptions, show_progress: bool) -> Result<AssessRun> {
             "need at least 1 member",
         ));
     }
-    if let Some(c) = settings.confidence
-        && !(c > 0.5 && c < 1.0)
-    {
-        return Err(Error::input(
-            "command line",
-            "--confidence",
-            format!("{c} is not between 0.5 and 1 (exclusive)"),
-        ));
-    }
-    let bar = progress_bar(members, show_progress);
+    let bar = progress_bar(
+        settings.until_decided_max.unwrap_or(members).max(members),
+        show_progress,
+        "members",
+    );
     let a = assess::assess(&plan, weather.as_ref(), &zones, &index, &settings, &|n| {
         bar.inc(n)
     })?;
     bar.finish_and_clear();
+    write_assessment(out, opts, &plan, &zones, weather.as_ref(), template, basemap, &a)
+}
 
+/// Write every output of an assessment into `out` and commit it (shared by `assess` and
+/// `merge`, so that both give the same files).
+#[allow(clippy::too_many_arguments)]
+fn write_assessment(
+    out: OutputDir,
+    opts: &AssessOptions,
+    plan: &FlightPlan,
+    zones: &ZoneSet,
+    weather: &dyn Weather,
+    template: TemplateTexts,
+    basemap: Vec<geo::LineString<f64>>,
+    a: &Assessment,
+) -> Result<AssessRun> {
     let summary_json = to_json(&a.summary)?;
     out.write("summary.json", &summary_json)?;
     out.write("zones.csv", output::zones_csv(&a.summary.zones))?;
@@ -181,7 +281,7 @@ pub fn assess(opts: &AssessOptions, show_progress: bool) -> Result<AssessRun> {
     if let Some(b) = &opts.basemap {
         inputs.push(hash_input("basemap", b)?);
     }
-    let mut data = report_data(&plan, &a, &zones, weather.as_ref(), template, basemap);
+    let mut data = report_data(plan, a, zones, weather, template, basemap);
     data.provenance = Provenance {
         inputs,
         outputs: Vec::new(),
@@ -467,6 +567,26 @@ pub fn summary_table(s: &Summary, out: &Path) -> String {
         "any restricted airspace entered: {:.4} [{:.4}, {:.4}] ({} members)",
         s.any_restricted.p, s.any_restricted.lo, s.any_restricted.hi, s.any_restricted.k
     );
+    if let Some(q) = &s.sequential {
+        let _ = writeln!(
+            t,
+            "sequential: {} of {} planned looks taken (looks at {} members, up to {}), α per look {:.5}{}",
+            q.looks_taken,
+            q.looks_planned,
+            q.looks
+                .iter()
+                .map(|n| n.to_string())
+                .collect::<Vec<_>>()
+                .join(", "),
+            q.max_members,
+            q.alpha_per_look,
+            if q.looks_taken < q.looks_planned {
+                "; stopped early: every zone decided"
+            } else {
+                ""
+            }
+        );
+    }
     if let Some(n) = s.members_to_decide {
         let _ = writeln!(t, "about {n} members would likely decide it");
     }

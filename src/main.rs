@@ -9,11 +9,14 @@ use std::process::ExitCode;
 
 use clap::Parser;
 use cli::{Cli, Command, ImportFrom, WeatherCommand, ZonesCommand};
-use habrisk::commands::{self, AssessOptions, SimulateOptions};
+use habrisk::commands::{self, AssessOptions, SimulateOptions, WindowOptions};
 use habrisk::geofence::ImportFormat;
 
 fn run(cli: Cli) -> habrisk::Result<i32> {
     let command_line: Vec<String> = std::env::args().collect();
+    // Progress bars only for a person watching: indicatif draws nothing when stderr is not a
+    // terminal.
+    let show_progress = true;
     match cli.command {
         Command::Assess(a) => {
             let opts = AssessOptions {
@@ -29,8 +32,16 @@ fn run(cli: Cli) -> habrisk::Result<i32> {
                 template: a.template,
                 basemap: a.basemap,
                 command_line,
+                until_decided: a.until_decided,
+                max_members: a.max_members,
+                shard: a.shard.as_deref().map(commands::Shard::parse).transpose()?,
             };
-            let run = commands::assess(&opts, true)?;
+            let run = commands::assess(&opts, show_progress)?;
+            if opts.shard.is_some() {
+                // A shard decides nothing: 0 when it was written.
+                print!("{}", run.table);
+                return Ok(0);
+            }
             if a.json {
                 println!("{}", run.summary_json);
             } else {
@@ -74,6 +85,43 @@ fn run(cli: Cli) -> habrisk::Result<i32> {
             Ok(0)
         }
         Command::Verify { dir } => commands::verify(&dir),
+        Command::Window(w) => {
+            let opts = WindowOptions {
+                plan: w.plan,
+                from: w.from,
+                to: w.to,
+                every: w.every,
+                zones: w.zones,
+                weather: w.weather,
+                members: w.members,
+                seed: w.seed,
+                confidence: w.confidence,
+                threads: w.threads,
+                out: w.out,
+                force: w.force,
+            };
+            let run = commands::window(&opts, show_progress)?;
+            if w.json {
+                print!("{}", run.json);
+            } else {
+                print!("{}", run.table);
+            }
+            Ok(run.exit_code)
+        }
+        Command::Merge {
+            dirs,
+            out,
+            force,
+            json,
+        } => {
+            let run = commands::merge(&dirs, &out, force, show_progress, command_line)?;
+            if json {
+                println!("{}", run.summary_json);
+            } else {
+                print!("{}", run.table);
+            }
+            Ok(run.decision.exit_code())
+        }
     }
 }
 
