@@ -247,7 +247,16 @@ pub fn assess(opts: &AssessOptions, show_progress: bool) -> Result<AssessRun> {
         bar.inc(n)
     })?;
     bar.finish_and_clear();
-    write_assessment(out, opts, &plan, &zones, weather.as_ref(), template, basemap, &a)
+    write_assessment(
+        out,
+        opts,
+        &plan,
+        &zones,
+        weather.as_ref(),
+        template,
+        basemap,
+        &a,
+    )
 }
 
 /// Write every output of an assessment into `out` and commit it (shared by `assess` and

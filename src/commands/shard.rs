@@ -59,8 +59,14 @@ impl Shard {
             )
         };
         let (k, n) = text.split_once('/').ok_or_else(|| bad("no `/`"))?;
-        let k: u64 = k.trim().parse().map_err(|_| bad("K is not a whole number"))?;
-        let n: u64 = n.trim().parse().map_err(|_| bad("N is not a whole number"))?;
+        let k: u64 = k
+            .trim()
+            .parse()
+            .map_err(|_| bad("K is not a whole number"))?;
+        let n: u64 = n
+            .trim()
+            .parse()
+            .map_err(|_| bad("N is not a whole number"))?;
         if n == 0 {
             return Err(bad("N must be at least 1"));
         }
@@ -125,10 +131,9 @@ pub(super) fn run_shard(
         .shard
         .ok_or_else(|| Error::Internal("run_shard without a shard".into()))?;
     let plan = &loaded.plan;
-    let out_target = opts
-        .out
-        .clone()
-        .unwrap_or_else(|| super::default_out(&opts.plan).with_extension(format!("shard{}", shard.k)));
+    let out_target = opts.out.clone().unwrap_or_else(|| {
+        super::default_out(&opts.plan).with_extension(format!("shard{}", shard.k))
+    });
     let out = OutputDir::create(&out_target, opts.force)?;
     let total = opts.members.unwrap_or(plan.members);
     let seed = opts.seed.unwrap_or(plan.seed);
@@ -152,10 +157,7 @@ pub(super) fn run_shard(
         total_members: total,
         members: ids.len() as u64,
         seed,
-        plan_sha256: inputs
-            .first()
-            .map(|h| h.sha256.clone())
-            .unwrap_or_default(),
+        plan_sha256: inputs.first().map(|h| h.sha256.clone()).unwrap_or_default(),
         inputs,
         options: AssessOptions {
             out: None,
@@ -276,7 +278,8 @@ fn parse_num(s: &str) -> std::result::Result<f64, String> {
     if s.is_empty() {
         return Ok(f64::NAN);
     }
-    s.parse::<f64>().map_err(|_| format!("`{s}` is not a number"))
+    s.parse::<f64>()
+        .map_err(|_| format!("`{s}` is not a number"))
 }
 
 fn parse_status(s: &str) -> std::result::Result<FlightStatus, String> {
@@ -406,7 +409,9 @@ fn read_members(file: &Path, rb: &Rebuild) -> Result<Vec<MemberOutcome>> {
             launch_time,
             crate::output::round_to(rb.launch.lat_deg, 6),
             crate::output::round_to(rb.launch.lon_deg, 6),
-            rb.launch.alt_m.map_or(f64::NAN, |a| crate::output::round_to(a, 2)),
+            rb.launch
+                .alt_m
+                .map_or(f64::NAN, |a| crate::output::round_to(a, 2)),
         );
         out.push(MemberOutcome {
             member,
@@ -442,7 +447,11 @@ fn read_paths(file: &Path, outcomes: &mut [MemberOutcome]) -> Result<()> {
     for (line, f) in records.iter().skip(1) {
         let err = |why: String| Error::input(file.display(), format!("line {line}"), why);
         if f.len() != PATH_COLUMNS.len() {
-            return Err(err(format!("{} fields, expected {}", f.len(), PATH_COLUMNS.len())));
+            return Err(err(format!(
+                "{} fields, expected {}",
+                f.len(),
+                PATH_COLUMNS.len()
+            )));
         }
         let num = |i: usize| -> Result<f64> {
             let s = f.get(i).map(String::as_str).unwrap_or("");
@@ -456,7 +465,11 @@ fn read_paths(file: &Path, outcomes: &mut [MemberOutcome]) -> Result<()> {
         let o = position
             .get(&member)
             .and_then(|&i| outcomes.get_mut(i))
-            .ok_or_else(|| err(format!("member {member} is not in this shard's members.csv")))?;
+            .ok_or_else(|| {
+                err(format!(
+                    "member {member} is not in this shard's members.csv"
+                ))
+            })?;
         let p = PathPoint {
             time_unix_s: num(1)?,
             lat_deg: num(2)?,
@@ -520,7 +533,11 @@ pub fn merge(
     command_line: Vec<String>,
 ) -> Result<AssessRun> {
     if dirs.is_empty() {
-        return Err(Error::input("command line", "merge", "give the shard folders"));
+        return Err(Error::input(
+            "command line",
+            "merge",
+            "give the shard folders",
+        ));
     }
     let out_dir = OutputDir::create(out, force)?;
     let mut shards: Vec<(PathBuf, ShardFile)> = Vec::new();
@@ -551,7 +568,11 @@ pub fn merge(
             ));
         }
         if s.seed != first.seed {
-            return Err(differs("the seed", s.seed.to_string(), first.seed.to_string()));
+            return Err(differs(
+                "the seed",
+                s.seed.to_string(),
+                first.seed.to_string(),
+            ));
         }
         if s.n != first.n {
             return Err(differs("N", s.n.to_string(), first.n.to_string()));
@@ -666,8 +687,7 @@ pub fn merge(
     for (dir, s) in &shards {
         let mut rows = read_members(&dir.join(MEMBERS_FILE), &rb)?;
         let expected = Shard { k: s.k, n: s.n }.members(s.total_members);
-        if rows.len() != expected.len() || rows.iter().zip(&expected).any(|(o, &i)| o.member != i)
-        {
+        if rows.len() != expected.len() || rows.iter().zip(&expected).any(|(o, &i)| o.member != i) {
             return Err(Error::input(
                 dir.join(MEMBERS_FILE).display(),
                 "member",
@@ -739,9 +759,7 @@ mod tests {
             assert!(Shard::parse(bad).is_err(), "{bad}");
         }
         let all: Vec<u64> = {
-            let mut v: Vec<u64> = (0..4)
-                .flat_map(|k| Shard { k, n: 4 }.members(11))
-                .collect();
+            let mut v: Vec<u64> = (0..4).flat_map(|k| Shard { k, n: 4 }.members(11)).collect();
             v.sort();
             v
         };
@@ -760,9 +778,18 @@ mod tests {
     #[test]
     fn printed_decimals_parse_back_to_the_rounded_value() {
         use crate::output::round_to;
-        for x in [39.123_456_789_f64, -77.934_144_4, 0.000_000_4, 180.0, -0.5e-6] {
+        for x in [
+            39.123_456_789_f64,
+            -77.934_144_4,
+            0.000_000_4,
+            180.0,
+            -0.5e-6,
+        ] {
             let r = round_to(x, 6);
-            assert_eq!(format!("{r:.6}").parse::<f64>().unwrap().to_bits(), r.to_bits());
+            assert_eq!(
+                format!("{r:.6}").parse::<f64>().unwrap().to_bits(),
+                r.to_bits()
+            );
         }
         let t = round_to(1_777_730_532.534_4, 3);
         let back = parse_time(&crate::output::rfc3339(t)).unwrap();

@@ -6,7 +6,9 @@
 
 use std::path::{Path, PathBuf};
 
-use printpdf::{BuiltinFont, Mm, Op, PdfDocument, PdfFontHandle, PdfPage, PdfSaveOptions, Point, Pt, TextItem};
+use printpdf::{
+    BuiltinFont, Mm, Op, PdfDocument, PdfFontHandle, PdfPage, PdfSaveOptions, Point, Pt, TextItem,
+};
 use serde::Serialize;
 
 use super::{default_zone_paths, progress_bar, to_json};
@@ -71,7 +73,8 @@ struct WindowFile<'a> {
     confidence: f64,
     #[serde(skip_serializing_if = "Option::is_none")]
     warning: Option<&'a str>,
-    weather: &'a crate::weather::WeatherInfo,
+    /// Absent when the files reach none of the window.
+    weather: Option<&'a crate::weather::WeatherInfo>,
     zones: Vec<String>,
     slots: &'a [WindowSlot],
     note: &'a str,
@@ -112,7 +115,9 @@ pub fn parse_duration(text: &str) -> Result<f64> {
             'd' => 86_400.0,
             _ => return Err(bad(&format!("unknown unit `{c}`"))),
         };
-        let v: f64 = number.parse().map_err(|_| bad("a number must come before each unit"))?;
+        let v: f64 = number
+            .parse()
+            .map_err(|_| bad("a number must come before each unit"))?;
         total += v * unit;
         number.clear();
         any = true;
@@ -140,11 +145,7 @@ fn parse_time(text: &str, flag: &str) -> Result<f64> {
 /// The launch times from `from` to `to` (inclusive) every `every_s`.
 fn slots(from: f64, to: f64, every_s: f64) -> Result<Vec<f64>> {
     if to < from {
-        return Err(Error::input(
-            "command line",
-            "--to",
-            "is before --from",
-        ));
+        return Err(Error::input("command line", "--to", "is before --from"));
     }
     let count = ((to - from) / every_s + 1e-9).floor() + 1.0;
     if count > MAX_SLOTS as f64 {
@@ -154,7 +155,9 @@ fn slots(from: f64, to: f64, every_s: f64) -> Result<Vec<f64>> {
             format!("gives {count} slots; at most {MAX_SLOTS}"),
         ));
     }
-    Ok((0..count as usize).map(|i| from + i as f64 * every_s).collect())
+    Ok((0..count as usize)
+        .map(|i| from + i as f64 * every_s)
+        .collect())
 }
 
 /// The zone with the largest bound / threshold (threshold 0: any positive bound is worst).
@@ -184,7 +187,11 @@ pub fn window(opts: &WindowOptions, show_progress: bool) -> Result<WindowRun> {
     let every_s = parse_duration(&opts.every)?;
     let times = slots(from, to, every_s)?;
     if opts.members == Some(0) {
-        return Err(Error::input("command line", "--members", "need at least 1 member"));
+        return Err(Error::input(
+            "command line",
+            "--members",
+            "need at least 1 member",
+        ));
     }
     if let Some(c) = opts.confidence
         && !(c > 0.5 && c < 1.0)
@@ -203,7 +210,16 @@ pub fn window(opts: &WindowOptions, show_progress: bool) -> Result<WindowRun> {
         opts.zones.clone()
     };
     let zones = ZoneSet::load(&zone_paths)?;
-    let weather = assess::load_weather_for_launches(&plan, &opts.weather, from, to - from)?;
+    // Files that do not reach the window at all: every slot says so, none is flown.
+    let weather = match assess::load_weather_for_launches(&plan, &opts.weather, from, to - from) {
+        Ok(w) => Ok(w),
+        Err(Error::Input {
+            file,
+            place,
+            reason,
+        }) if place == "valid times" => Err(format!("{file}: {reason}")),
+        Err(e) => return Err(e),
+    };
     let out_target = opts.out.clone().unwrap_or_else(|| {
         let stem = plan_path
             .file_stem()
@@ -230,24 +246,31 @@ pub fn window(opts: &WindowOptions, show_progress: bool) -> Result<WindowRun> {
         let launch = chrono::DateTime::from_timestamp_millis((t * 1000.0).round() as i64)
             .ok_or_else(|| Error::input("command line", "--from", "time out of range"))?;
         slot_plan.launch.time = launch;
-        if let Err(e) = assess::check_launch(&slot_plan, weather.as_ref()) {
-            let why = match e {
-                Error::Input { reason, .. } => reason,
-                other => return Err(other),
-            };
-            bar.inc(members);
-            rows.push(WindowSlot {
-                slot: rfc3339(t),
-                decision: NO_WEATHER.to_string(),
-                worst_zone: None,
-                bound: None,
-                threshold: None,
-                members: 0,
-                unknown: 0,
-                note: why,
-            });
-            continue;
-        }
+        let covered = match &weather {
+            Ok(w) => match assess::check_launch(&slot_plan, w.as_ref()) {
+                Ok(()) => Ok(w),
+                Err(Error::Input { reason, .. }) => Err(reason),
+                Err(other) => return Err(other),
+            },
+            Err(why) => Err(why.clone()),
+        };
+        let weather = match covered {
+            Ok(w) => w,
+            Err(why) => {
+                bar.inc(members);
+                rows.push(WindowSlot {
+                    slot: rfc3339(t),
+                    decision: NO_WEATHER.to_string(),
+                    worst_zone: None,
+                    bound: None,
+                    threshold: None,
+                    members: 0,
+                    unknown: 0,
+                    note: why,
+                });
+                continue;
+            }
+        };
         let a = assess::assess(
             &slot_plan,
             weather.as_ref(),
@@ -274,8 +297,11 @@ pub fn window(opts: &WindowOptions, show_progress: bool) -> Result<WindowRun> {
     }
     bar.finish_and_clear();
 
-    let info = weather.info();
-    let warning = info.synthetic.then_some(SYNTHETIC_WARNING);
+    let info = weather.as_ref().ok().map(|w| w.info());
+    let warning = info
+        .as_ref()
+        .is_some_and(|i| i.synthetic)
+        .then_some(SYNTHETIC_WARNING);
     let file = WindowFile {
         plan: plan_path.display().to_string(),
         from: rfc3339(from),
@@ -284,8 +310,12 @@ pub fn window(opts: &WindowOptions, show_progress: bool) -> Result<WindowRun> {
         seed,
         confidence,
         warning,
-        weather: &info,
-        zones: zones.files.iter().map(|f| f.display().to_string()).collect(),
+        weather: info.as_ref(),
+        zones: zones
+            .files
+            .iter()
+            .map(|f| f.display().to_string())
+            .collect(),
         slots: &rows,
         note: assess::INTERVAL_NOTE,
         version: crate::VERSION,
@@ -383,8 +413,12 @@ fn table_lines(rows: &[WindowSlot]) -> Vec<String> {
             r.slot,
             r.decision,
             r.worst_zone.as_deref().unwrap_or("-"),
-            r.bound.map(|b| format!("{b:.5}")).unwrap_or_else(|| "-".into()),
-            r.threshold.map(|t| t.to_string()).unwrap_or_else(|| "-".into()),
+            r.bound
+                .map(|b| format!("{b:.5}"))
+                .unwrap_or_else(|| "-".into()),
+            r.threshold
+                .map(|t| t.to_string())
+                .unwrap_or_else(|| "-".into()),
             r.members,
             r.unknown,
             r.note
@@ -438,7 +472,9 @@ fn window_pdf(
         ops.push(Op::EndTextSection);
     };
     let lines = table_lines(rows);
-    let (header, body) = lines.split_first().map_or((String::new(), &[][..]), |(h, b)| (h.clone(), b));
+    let (header, body) = lines
+        .split_first()
+        .map_or((String::new(), &[][..]), |(h, b)| (h.clone(), b));
     let mut head = vec![
         format!("plan: {}", plan.display()),
         format!(
@@ -449,7 +485,8 @@ fn window_pdf(
     if let Some(w) = warning {
         head.insert(0, format!("WARNING: {}", ascii(w)));
     }
-    let first_rows = ((H - 2.0 * MARGIN - 40.0 - head.len() as f32 * 12.0) / LINE).max(1.0) as usize;
+    let first_rows =
+        ((H - 2.0 * MARGIN - 40.0 - head.len() as f32 * 12.0) / LINE).max(1.0) as usize;
     let later_rows = ((H - 2.0 * MARGIN - 30.0) / LINE).max(1.0) as usize;
     let mut chunks: Vec<&[String]> = Vec::new();
     let (a, mut rest) = body.split_at(first_rows.min(body.len()));
@@ -515,7 +552,10 @@ mod tests {
 
     #[test]
     fn slots_include_both_ends() {
-        assert_eq!(slots(0.0, 7200.0, 3600.0).unwrap(), vec![0.0, 3600.0, 7200.0]);
+        assert_eq!(
+            slots(0.0, 7200.0, 3600.0).unwrap(),
+            vec![0.0, 3600.0, 7200.0]
+        );
         assert_eq!(slots(0.0, 7000.0, 3600.0).unwrap(), vec![0.0, 3600.0]);
         assert_eq!(slots(5.0, 5.0, 60.0).unwrap(), vec![5.0]);
         assert!(slots(10.0, 0.0, 60.0).is_err());
