@@ -125,7 +125,7 @@ pub fn parse_duration(text: &str) -> Result<f64> {
     if !number.is_empty() {
         return Err(bad("the last number has no unit"));
     }
-    if !any || !(total.is_finite() && total > 0.0) {
+    if !(any && total.is_finite() && total > 0.0) {
         return Err(bad("the step must be positive"));
     }
     Ok(total)
