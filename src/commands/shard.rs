@@ -205,42 +205,59 @@ fn paths_csv(outcomes: &[MemberOutcome]) -> String {
     out
 }
 
-/// Split CSV text into records of raw fields: commas and line breaks inside double quotes do not
-/// split; quotes are kept (zone id lists are matched in their printed form).
-fn raw_records(text: &str) -> Vec<(usize, Vec<String>)> {
-    let mut records = Vec::new();
-    let mut fields = Vec::new();
-    let mut field = String::new();
-    let mut quoted = false;
-    let mut line = 1;
-    let mut start_line = 1;
-    for c in text.chars() {
-        match c {
-            '"' => {
-                quoted = !quoted;
-                field.push(c);
-            }
-            ',' if !quoted => fields.push(std::mem::take(&mut field)),
-            '\n' if !quoted => {
-                fields.push(std::mem::take(&mut field));
-                records.push((start_line, std::mem::take(&mut fields)));
-                line += 1;
-                start_line = line;
-            }
-            '\r' if !quoted => {}
-            _ => {
-                if c == '\n' {
-                    line += 1;
+/// Split CSV text into records of raw fields, one record at a time (a merge of 100 000 members
+/// never holds them all as strings): commas and line breaks inside double quotes do not split;
+/// quotes are kept (zone id lists are matched in their printed form). Items are (first line
+/// number, fields).
+fn raw_records(text: &str) -> RawRecords<'_> {
+    RawRecords {
+        chars: text.chars(),
+        line: 1,
+    }
+}
+
+struct RawRecords<'a> {
+    chars: std::str::Chars<'a>,
+    line: usize,
+}
+
+impl Iterator for RawRecords<'_> {
+    type Item = (usize, Vec<String>);
+
+    fn next(&mut self) -> Option<Self::Item> {
+        let start_line = self.line;
+        let mut fields = Vec::new();
+        let mut field = String::new();
+        let mut quoted = false;
+        let mut any = false;
+        for c in self.chars.by_ref() {
+            any = true;
+            match c {
+                '"' => {
+                    quoted = !quoted;
+                    field.push(c);
                 }
-                field.push(c);
+                ',' if !quoted => fields.push(std::mem::take(&mut field)),
+                '\n' if !quoted => {
+                    fields.push(field);
+                    self.line += 1;
+                    return Some((start_line, fields));
+                }
+                '\r' if !quoted => {}
+                _ => {
+                    if c == '\n' {
+                        self.line += 1;
+                    }
+                    field.push(c);
+                }
             }
         }
-    }
-    if !field.is_empty() || !fields.is_empty() {
+        if !any {
+            return None;
+        }
         fields.push(field);
-        records.push((start_line, fields));
+        Some((start_line, fields))
     }
-    records
 }
 
 /// Split a `;`-joined list of printed zone ids (outside quotes).
@@ -314,11 +331,11 @@ struct Rebuild<'a> {
 /// The rows of a shard's `members.csv` back to outcomes (paths added later).
 fn read_members(file: &Path, rb: &Rebuild) -> Result<Vec<MemberOutcome>> {
     let text = std::fs::read_to_string(file).map_err(|e| Error::io(file.display(), e))?;
-    let records = raw_records(&text);
-    let Some((_, header)) = records.first() else {
+    let mut records = raw_records(&text);
+    let Some((_, header)) = records.next() else {
         return Err(Error::input(file.display(), "line 1", "empty file"));
     };
-    if *header != MEMBER_COLUMNS {
+    if header != MEMBER_COLUMNS {
         return Err(Error::input(
             file.display(),
             "line 1",
@@ -328,8 +345,8 @@ fn read_members(file: &Path, rb: &Rebuild) -> Result<Vec<MemberOutcome>> {
             ),
         ));
     }
-    let mut out = Vec::with_capacity(records.len().saturating_sub(1));
-    for (line, f) in records.iter().skip(1) {
+    let mut out = Vec::new();
+    for (line, f) in records {
         let place = format!("line {line}");
         let err = |why: String| Error::input(file.display(), place.clone(), why);
         if f.len() != MEMBER_COLUMNS.len() {
@@ -431,8 +448,8 @@ fn read_members(file: &Path, rb: &Rebuild) -> Result<Vec<MemberOutcome>> {
 /// A shard's `paths.csv` into its outcomes (in member order).
 fn read_paths(file: &Path, outcomes: &mut [MemberOutcome]) -> Result<()> {
     let text = std::fs::read_to_string(file).map_err(|e| Error::io(file.display(), e))?;
-    let records = raw_records(&text);
-    if records.first().map(|r| r.1.as_slice()) != Some(&PATH_COLUMNS.map(String::from)[..]) {
+    let mut records = raw_records(&text);
+    if records.next().map(|r| r.1) != Some(PATH_COLUMNS.map(String::from).to_vec()) {
         return Err(Error::input(
             file.display(),
             "line 1",
@@ -444,7 +461,7 @@ fn read_paths(file: &Path, outcomes: &mut [MemberOutcome]) -> Result<()> {
         .enumerate()
         .map(|(i, o)| (o.member, i))
         .collect();
-    for (line, f) in records.iter().skip(1) {
+    for (line, f) in records {
         let err = |why: String| Error::input(file.display(), format!("line {line}"), why);
         if f.len() != PATH_COLUMNS.len() {
             return Err(err(format!(
@@ -768,7 +785,7 @@ mod tests {
 
     #[test]
     fn raw_records_keep_quoted_separators() {
-        let r = raw_records("a,b\n1,\"x,y\";z\n");
+        let r: Vec<_> = raw_records("a,b\n1,\"x,y\";z\n").collect();
         assert_eq!(r.len(), 2);
         assert_eq!(r[1].1, vec!["1".to_string(), "\"x,y\";z".to_string()]);
         assert_eq!(split_ids(&r[1].1[1]), vec!["\"x,y\"", "z"]);
