@@ -702,3 +702,16 @@ fn a_multipolygon_zone() {
     assert!((ev.entries[0].lon_deg - 0.02).abs() < 1e-12);
     assert_eq!(ev.landed_in, vec![0]);
 }
+
+#[test]
+fn a_zone_set_without_zones_is_refused_rather_than_a_silent_go() {
+    let dir = tempfile::tempdir().unwrap();
+    let f = dir.path().join("empty.geojson");
+    std::fs::write(&f, r#"{"type":"FeatureCollection","features":[]}"#).unwrap();
+    let e = habrisk::geofence::ZoneSet::load(&[f]).unwrap_err();
+    assert_eq!(e.exit_code(), 2);
+    assert!(
+        e.to_string().contains("empty.geojson") && e.to_string().contains("no zones"),
+        "{e}"
+    );
+}

@@ -76,8 +76,20 @@ pub struct ZoneSet {
 impl ZoneSet {
     /// Loads zone files: each path is a file or a folder (every `*.geojson` / `*.json` in it,
     /// sorted by name). Every zone is validated; duplicate ids across all files are an error.
+    ///
+    /// A set with no zone at all is refused: with nothing to check against, the decision rule
+    /// would say GO without having tested anything.
     pub fn load(paths: &[PathBuf]) -> crate::Result<ZoneSet> {
-        schema::load_paths(paths)
+        let set = schema::load_paths(paths)?;
+        if set.zones.is_empty() {
+            let names: Vec<String> = paths.iter().map(|p| p.display().to_string()).collect();
+            return Err(crate::Error::input(
+                names.join(", "),
+                "features",
+                "no zones: an assessment needs at least one zone to check the flight against",
+            ));
+        }
+        Ok(set)
     }
 
     /// Parses one GeoJSON text (for tests and importers); `file` names it in messages.
