@@ -971,3 +971,116 @@ fn the_corpus_files_are_small() {
         assert!(len < 8_000, "{}: {len} bytes", e.path().display());
     }
 }
+
+// ---- GRIB2 grids that claim more points than any file holds (found in review, issue 8) -----
+
+/// A run of constant fields (0 bits per value: no data bytes at all) on the small grid.
+fn constant_grib() -> Vec<u8> {
+    let grid = small_grid();
+    let mut w = Grib2Writer::new();
+    w.packing = habrisk::weather::grib_writer::Packing {
+        bits_per_value: 0,
+        decimal_scale: 0,
+    };
+    for fh in [0, 3, 6, 9] {
+        for p in LEVELS {
+            let h = pressure_altitude_m(p).round();
+            let field = |parameter: Parameter, value: f64| Field {
+                parameter,
+                level: Level::Isobaric { pressure_pa: p },
+                forecast_hours: fh,
+                values: grid.sample(|_, _| value),
+            };
+            let t = standard_at_geopotential(h).temperature_k.round();
+            w.add_message(run_time(), &grid, &[field(Parameter::HGT, h)])
+                .unwrap();
+            w.add_message(run_time(), &grid, &[field(Parameter::TMP, t)])
+                .unwrap();
+            w.add_message(
+                run_time(),
+                &grid,
+                &[field(Parameter::UGRD, 8.0), field(Parameter::VGRD, 2.0)],
+            )
+            .unwrap();
+        }
+    }
+    w.bytes().to_vec()
+}
+
+/// Rewrites every message's grid to `ni` × `nj` points (section 3: point count, Ni, Nj; section
+/// 5: number of packed values), leaving its corners: a few changed bytes, no more data.
+fn claim_points(mut g: Vec<u8>, ni: u32, nj: u32) -> Vec<u8> {
+    let n = (u64::from(ni) * u64::from(nj)).min(u64::from(u32::MAX)) as u32;
+    let mut m = 0;
+    while m + 16 <= g.len() {
+        let total = u64::from_be_bytes(g[m + 8..m + 16].try_into().unwrap()) as usize;
+        let mut s = m + 16;
+        while s + 5 <= m + total - 4 {
+            let len = u32::from_be_bytes(g[s..s + 4].try_into().unwrap()) as usize;
+            match g[s + 4] {
+                3 => {
+                    g[s + 6..s + 10].copy_from_slice(&n.to_be_bytes());
+                    g[s + 30..s + 34].copy_from_slice(&ni.to_be_bytes());
+                    g[s + 34..s + 38].copy_from_slice(&nj.to_be_bytes());
+                }
+                5 => g[s + 5..s + 9].copy_from_slice(&n.to_be_bytes()),
+                _ => {}
+            }
+            s += len;
+        }
+        m += total;
+    }
+    g
+}
+
+#[test]
+fn the_constant_grib_fixture_is_accepted() {
+    let s = Scratch::new();
+    let plan = s.write("plan.toml", standard_plan());
+    let g = s.write("weather.grib2", constant_grib());
+    let out = s.out();
+    let o = run(
+        &["simulate", &plan, "--weather", &g, "--out", &out],
+        s.dir.path(),
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+    // And the patcher leaves a grid it does not change valid.
+    let g = s.write("same.grib2", claim_points(constant_grib(), 7, 7));
+    let o = run(&["weather", "info", &g], s.dir.path());
+    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+}
+
+#[test]
+fn grib_grid_of_billions_of_points_is_refused_before_allocating() {
+    // 50 000 × 50 000 = 2.5e9 points in a file of a few kilobytes: without the check, decoding
+    // allocates 10 GB per field (or aborts on allocation failure).
+    let err = grib_refused(
+        &claim_points(constant_grib(), 50_000, 50_000),
+        &standard_plan(),
+        &["weather.grib2", "message 1", "larger than habrisk reads"],
+    );
+    assert!(err.contains("50000×50000"), "{err}");
+}
+
+#[test]
+fn grib_cube_too_large_for_memory_is_refused_before_allocating() {
+    // 16 000 × 16 000 points (under the per-field limit) on 6 levels and 4 times: the cube
+    // would hold 2.5e10 values (98 GB).
+    let err = grib_refused(
+        &claim_points(constant_grib(), 16_000, 16_000),
+        &standard_plan(),
+        &["weather.grib2", "grid", "more than habrisk holds in memory"],
+    );
+    assert!(err.contains("16000×16000 points"), "{err}");
+    // `weather info` reads the same file without allocating the cube.
+    let s = Scratch::new();
+    let g = s.write("big.grib2", claim_points(constant_grib(), 16_000, 16_000));
+    let o = run(&["weather", "info", &g], s.dir.path());
+    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+    // Unusable files are described with the reason, not refused.
+    let g = s.write("huge.grib2", claim_points(constant_grib(), 50_000, 50_000));
+    let o = run(&["weather", "info", &g], s.dir.path());
+    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+    let info = String::from_utf8_lossy(&o.stdout);
+    assert!(info.contains("larger than habrisk reads"), "{info}");
+}

@@ -52,6 +52,18 @@ enum Var {
 
 const VARS: [Var; 4] = [Var::Hgt, Var::Ugrd, Var::Vgrd, Var::Tmp];
 
+/// Hardening (issue 8): the most grid points one field may have. A GRIB2 grid definition is a
+/// few bytes, and a constant field (0 bits per value) needs no data bytes at all, so a tiny corrupt
+/// or hostile file can claim billions of points; decoding would then allocate gigabytes (or abort
+/// on allocation failure) before any check could refuse it. 2^28 points is 256 times the 0.25°
+/// global GFS grid (1440 × 721 = 1 038 240 points).
+const MAX_GRID_POINTS: usize = 1 << 28;
+
+/// Hardening (issue 8): the most values (f32) the cropped cube may hold, 2^31 (8 GiB). A 0.25°
+/// GFS crop of the largest flight region (±22.5° latitude, all longitudes) with 41 levels, 4
+/// fields and 25 hourly times holds about 1.0 × 10^9.
+const MAX_CUBE_VALUES: usize = 1 << 31;
+
 impl Var {
     fn name(self) -> &'static str {
         match self {
@@ -593,6 +605,13 @@ fn native_grid<R>(sm: &grib::SubMessage<'_, R>) -> std::result::Result<NativeGri
     {
         return Err(format!(
             "grid of {ni}×{nj} points does not match its point count"
+        ));
+    }
+    // Hardening (issue 8): refuse absurd grids before anything is allocated for them.
+    if ni * nj > MAX_GRID_POINTS {
+        return Err(format!(
+            "grid of {ni}×{nj} points is larger than habrisk reads ({MAX_GRID_POINTS} points; \
+             the 0.25° global GFS grid has 1440×721): a corrupt grid definition?"
         ));
     }
     let lat1 = f64::from(g.first_point_lat) * unit;
@@ -1301,7 +1320,31 @@ pub fn load_gfs(
     let nlev = asm.levels.len();
     let n2 = a.nlat * a.nlon;
     let n_points = g.ni * g.nj;
-    let mut data = vec![f32::NAN; times.len() * n2 * nlev * 4];
+    // Hardening (issue 8): refuse a cube too large to hold before allocating it (checked
+    // arithmetic: the factors come from the files).
+    let n_values = times
+        .len()
+        .checked_mul(n2)
+        .and_then(|n| n.checked_mul(nlev))
+        .and_then(|n| n.checked_mul(4))
+        .filter(|&n| n <= MAX_CUBE_VALUES)
+        .ok_or_else(|| {
+            Error::input(
+                &all,
+                "grid",
+                format!(
+                    "the region the flight can reach holds {} valid times × {}×{} points × {} \
+                     levels × 4 fields: more than habrisk holds in memory ({} values); use fewer \
+                     forecast hours or a coarser grid",
+                    times.len(),
+                    a.nlat,
+                    a.nlon,
+                    nlev,
+                    MAX_CUBE_VALUES
+                ),
+            )
+        })?;
+    let mut data = vec![f32::NAN; n_values];
     // Decode in file order, each field once, straight into the cube.
     let mut jobs: Vec<(Src, usize, usize, Var)> = Vec::new();
     for (ti, t) in times.iter().enumerate() {
