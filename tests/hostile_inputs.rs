@@ -1084,3 +1084,27 @@ fn grib_cube_too_large_for_memory_is_refused_before_allocating() {
     let info = String::from_utf8_lossy(&o.stdout);
     assert!(info.contains("larger than habrisk reads"), "{info}");
 }
+
+// ---- imported limits the loader would refuse (found in review, issue 8) -------------------
+
+#[test]
+fn openair_non_finite_or_negative_flight_level_names_the_line() {
+    // Rust's f64 parser takes these; they used to be imported as `"value": null` or -50, a
+    // GeoJSON file that `zones check` then refused without pointing at the OpenAir line.
+    for ah in ["FLinf", "FLnan", "FL-50", "FL 9999"] {
+        let a = read("airspace.txt").replace("AH FL180", &format!("AH {ah}"));
+        import_refused("openair", &a, &["line 5", "not understood"]);
+    }
+    let digits = "9".repeat(400);
+    let a = read("airspace.txt").replace("AH FL180", &format!("AH {digits}FT MSL"));
+    import_refused("openair", &a, &["line 5", "not a finite number"]);
+}
+
+#[test]
+fn faa_non_finite_limit_names_the_feature() {
+    for v in ["nan", "inf", "-12", "1e9"] {
+        let f = read("faa_adds.geojson").replace("\"UPPER_VAL\": \"17999\"", &format!("\"UPPER_VAL\": \"{v}\""));
+        let f = f.replace("\"UPPER_CODE\": \"MSL\"", "\"UPPER_CODE\": \"AGL\"");
+        import_refused("faa", &f, &["feature #1 (R-9999 TEST)", "UPPER"]);
+    }
+}

@@ -90,6 +90,9 @@ fn faa_limit(
             ));
         }
     };
+    // Hardening (issue 8): "nan", "inf" and absurd values parse as numbers; refuse them here,
+    // where the message names the FAA feature, not in the loader of the imported file.
+    super::openair::check_height(value, unit, reference)?;
     if unit == LimitUnit::Fl && reference != LimitRef::Std {
         return Ok((
             VerticalLimit::new(LimitRef::Std, value, LimitUnit::Fl, !exclusive),

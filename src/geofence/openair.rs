@@ -296,6 +296,9 @@ pub fn parse_altitude(s: &str) -> std::result::Result<VerticalLimit, String> {
     }
     if let Some(fl) = u.strip_prefix("FL") {
         let v: f64 = fl.parse().map_err(|_| bad())?;
+        // Hardening (issue 8): Rust's f64 parser takes "inf", "nan" and "-50"; such a limit
+        // used to be imported as `"value": null` (or negative), a file that then fails to load.
+        check_height(v, LimitUnit::Fl, LimitRef::Std).map_err(|r| format!("{}: {r}", bad()))?;
         return Ok(VerticalLimit::new(LimitRef::Std, v, LimitUnit::Fl, true));
     }
     let k = u
@@ -318,10 +321,35 @@ pub fn parse_altitude(s: &str) -> std::result::Result<VerticalLimit, String> {
         "STD" => LimitRef::Std,
         _ => return Err(bad()),
     };
+    // Hardening (issue 8): a 400-digit number parses as infinity.
+    check_height(value, unit, reference).map_err(|r| format!("{}: {r}", bad()))?;
     if reference == LimitRef::Agl && value == 0.0 {
         return Ok(VerticalLimit::surface());
     }
     Ok(VerticalLimit::new(reference, value, unit, true))
+}
+
+/// Hardening (issue 8): an imported limit must be one the zone loader accepts (finite, not
+/// negative unless MSL, at most 100 km: `schema::parse_limit`), so that the error names the
+/// source line or feature.
+pub(crate) fn check_height(
+    value: f64,
+    unit: LimitUnit,
+    reference: LimitRef,
+) -> std::result::Result<(), String> {
+    if !value.is_finite() {
+        return Err(format!("{value} is not a finite number"));
+    }
+    if value < 0.0 && reference != LimitRef::Msl {
+        return Err(format!("{value} is negative"));
+    }
+    if value * unit.metres() > 100_000.0 {
+        return Err(format!(
+            "{value} {} is above 100 km: a unit mistake?",
+            unit.as_str()
+        ));
+    }
+    Ok(())
 }
 
 /// Parses "2025-01-01T12:00Z/2025-01-01T13:00Z" with NONE for an open end.
