@@ -306,7 +306,10 @@ impl FlightPlan {
         let raw: RawPlan = toml::from_str(text).map_err(|e| {
             let place = match e.span() {
                 Some(span) => {
-                    let line = text[..span.start.min(text.len())].matches('\n').count() + 1;
+                    // Hardening (issue 8): count in bytes, so that a span that does not start
+                    // on a character boundary cannot make the slice panic.
+                    let before = text.as_bytes().get(..span.start).unwrap_or(text.as_bytes());
+                    let line = before.iter().filter(|&&b| b == b'\n').count() + 1;
                     format!("line {line}")
                 }
                 None => "plan".to_string(),
