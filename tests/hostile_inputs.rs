@@ -1108,3 +1108,31 @@ fn faa_non_finite_limit_names_the_feature() {
         import_refused("faa", &f, &["feature #1 (R-9999 TEST)", "UPPER"]);
     }
 }
+
+#[test]
+fn faa_deeply_nested_xml_is_refused_not_a_stack_overflow() {
+    // Found in review (issue 8): 200 000 nested elements overflowed the stack (exit 134).
+    let deep = format!("{}{}", "<a>".repeat(200_000), "</a>".repeat(200_000));
+    import_refused("faa", &deep, &["byte 768", "nested deeper than 256"]);
+}
+
+#[test]
+fn deeply_nested_json_and_toml_are_refused() {
+    let s = Scratch::new();
+    let z = s.write(
+        "deep.geojson",
+        format!(
+            "{{\"type\": \"FeatureCollection\", \"features\": {}{}}}",
+            "[".repeat(100_000),
+            "]".repeat(100_000)
+        ),
+    );
+    refused(&run(&["zones", "check", &z], s.dir.path()), &[&z, "recursion limit"]);
+    let plan = s.write(
+        "deep.toml",
+        format!("a = {}{}", "[".repeat(100_000), "]".repeat(100_000)),
+    );
+    let err = refused(&s.assess(&plan, &[]), &[&plan, "line 1"]);
+    assert!(err.contains("recurs"), "{err}");
+    s.assert_nothing_written();
+}

@@ -24,6 +24,9 @@ use crate::{Error, Result};
 /// ADDS's value for "unlimited".
 const ADDS_UNLIMITED: f64 = -9998.0;
 
+/// Hardening (issue 8): the deepest XML nesting read (XNOTAM files nest about 10 levels).
+const MAX_XML_DEPTH: usize = 256;
+
 /// Parses an FAA file (ADDS GeoJSON or XNOTAM XML) into schema features.
 pub fn parse(text: &str, file: &str) -> Result<Vec<Value>> {
     let t = text.trim_start_matches('\u{feff}').trim_start();
@@ -258,10 +261,19 @@ fn parse_xml(text: &str, file: &str) -> Result<Node> {
         let pos = reader.buffer_position();
         let bad = |e: String| Error::input(file, format!("byte {pos}"), format!("XML: {e}"));
         match reader.read_event() {
-            Ok(Event::Start(e)) => stack.push(Node {
-                name: String::from_utf8_lossy(e.local_name().as_ref()).into_owned(),
-                ..Node::default()
-            }),
+            Ok(Event::Start(e)) => {
+                // Hardening (issue 8): the tree is walked (and dropped) recursively; 200 000
+                // nested elements overflowed the stack and aborted the process.
+                if stack.len() > MAX_XML_DEPTH {
+                    return Err(bad(format!(
+                        "elements nested deeper than {MAX_XML_DEPTH} levels (an XNOTAM is about 10)"
+                    )));
+                }
+                stack.push(Node {
+                    name: String::from_utf8_lossy(e.local_name().as_ref()).into_owned(),
+                    ..Node::default()
+                })
+            }
             Ok(Event::Empty(e)) => {
                 let n = Node {
                     name: String::from_utf8_lossy(e.local_name().as_ref()).into_owned(),
