@@ -109,7 +109,10 @@ fn refused(o: &Output, needles: &[&str]) -> String {
     for bad in ["panicked", "backtrace", "RUST_BACKTRACE", "internal error"] {
         assert!(!err.contains(bad), "stderr has {bad:?}: {err}");
     }
-    assert!(err.starts_with("habrisk: error: ") || err.starts_with("error: "), "{err}");
+    assert!(
+        err.starts_with("habrisk: error: ") || err.starts_with("error: "),
+        "{err}"
+    );
     for n in needles {
         assert!(err.contains(n), "stderr lacks {n:?}: {err}");
     }
@@ -140,7 +143,16 @@ fn zones_refused(zone_text: &str, needles: &[&str]) {
     let plan = s.write("plan.toml", standard_plan());
     let out = s.out();
     let o = run(
-        &["assess", &plan, "--zones", &z, "--members", "3", "--out", &out],
+        &[
+            "assess",
+            &plan,
+            "--zones",
+            &z,
+            "--members",
+            "3",
+            "--out",
+            &out,
+        ],
         s.dir.path(),
     );
     let err = refused(&o, needles);
@@ -392,7 +404,16 @@ fn a_zones_path_that_does_not_exist_is_refused() {
     let missing = s.s("no_zones_here");
     let out = s.out();
     let o = run(
-        &["assess", &plan, "--zones", &missing, "--members", "3", "--out", &out],
+        &[
+            "assess",
+            &plan,
+            "--zones",
+            &missing,
+            "--members",
+            "3",
+            "--out",
+            &out,
+        ],
         s.dir.path(),
     );
     refused(&o, &[&missing, "no such file or folder"]);
@@ -495,7 +516,10 @@ fn zone_floor_above_ceiling_names_the_feature() {
         "upper": {"value": 1000, "uom": "ft", "ref": "MSL"}}"#;
     zones_refused(
         &one_zone(p, SQUARE),
-        &["feature upside_down", "floor (5000 ft MSL) is not below the ceiling (1000 ft MSL)"],
+        &[
+            "feature upside_down",
+            "floor (5000 ft MSL) is not below the ceiling (1000 ft MSL)",
+        ],
     );
 }
 
@@ -541,7 +565,10 @@ fn zone_unknown_reference_names_the_feature() {
 fn zone_typo_in_a_limit_key_names_the_feature() {
     let p = r#"{"id": "t", "kind": "restricted_airspace",
         "upper": {"valeu": 10, "uom": "m", "ref": "MSL"}}"#;
-    zones_refused(&one_zone(p, SQUARE), &["feature t", "unknown key \"valeu\""]);
+    zones_refused(
+        &one_zone(p, SQUARE),
+        &["feature t", "unknown key \"valeu\""],
+    );
 }
 
 #[test]
@@ -554,7 +581,10 @@ fn zone_negative_height_names_the_feature() {
 #[test]
 fn zone_threshold_above_one_names_the_feature() {
     zones_refused(
-        &one_zone(r#"{"id": "th", "kind": "no_landing", "threshold": 1.5}"#, SQUARE),
+        &one_zone(
+            r#"{"id": "th", "kind": "no_landing", "threshold": 1.5}"#,
+            SQUARE,
+        ),
         &["feature th", "threshold", "1.5"],
     );
 }
@@ -570,7 +600,8 @@ fn zone_latitude_out_of_range_names_the_feature() {
 
 #[test]
 fn zone_longitude_out_of_range_names_the_feature() {
-    let g = r#"{"type": "Polygon", "coordinates": [[[-78, 39], [-777, 39], [-77, 40], [-78, 39]]]}"#;
+    let g =
+        r#"{"type": "Polygon", "coordinates": [[[-78, 39], [-777, 39], [-77, 40], [-78, 39]]]}"#;
     zones_refused(
         &one_zone(r#"{"id": "lon", "kind": "no_landing"}"#, g),
         &["feature lon", "longitude -777 is out of range"],
@@ -590,7 +621,10 @@ fn zone_circle_without_radius_names_the_feature() {
 fn zone_negative_radius_names_the_feature() {
     let g = r#"{"type": "Point", "coordinates": [-77, 39]}"#;
     zones_refused(
-        &one_zone(r#"{"id": "neg_r", "kind": "no_landing", "radius_m": -5}"#, g),
+        &one_zone(
+            r#"{"id": "neg_r", "kind": "no_landing", "radius_m": -5}"#,
+            g,
+        ),
         &["feature neg_r", "radius_m"],
     );
 }
@@ -608,7 +642,10 @@ fn zone_unknown_geometry_type_names_the_feature() {
 fn zone_active_interval_backwards_names_the_feature() {
     let p = r#"{"id": "when", "kind": "no_landing",
         "active": [{"start": "2026-05-02T00:00:00Z", "end": "2026-05-01T00:00:00Z"}]}"#;
-    zones_refused(&one_zone(p, SQUARE), &["feature when", "ends before it starts"]);
+    zones_refused(
+        &one_zone(p, SQUARE),
+        &["feature when", "ends before it starts"],
+    );
 }
 
 #[test]
@@ -634,7 +671,10 @@ fn zone_duplicate_ids_in_one_file_are_refused() {
 #[test]
 fn zone_duplicate_ids_across_files_name_both_files() {
     let s = Scratch::new();
-    let a = s.write("a.geojson", one_zone(r#"{"id": "box", "kind": "no_landing"}"#, SQUARE));
+    let a = s.write(
+        "a.geojson",
+        one_zone(r#"{"id": "box", "kind": "no_landing"}"#, SQUARE),
+    );
     // zones.geojson (the valid seed) also has a zone "box".
     let b = s.s("zones.geojson");
     let err = refused(
@@ -708,7 +748,11 @@ fn openair_nan_radius_names_the_line() {
 #[test]
 fn openair_unknown_altitude_unit_names_the_line() {
     let a = read("airspace.txt").replace("AH 2500ft", "AH 2500 furlongs");
-    import_refused("openair", &a, &["line 21", "2500 furlongs", "not understood"]);
+    import_refused(
+        "openair",
+        &a,
+        &["line 21", "2500 furlongs", "not understood"],
+    );
 }
 
 #[test]
@@ -719,7 +763,11 @@ fn openair_missing_ceiling_names_the_airspace() {
 
 #[test]
 fn openair_record_before_the_first_airspace_names_the_line() {
-    import_refused("openair", "AN NOWHERE\n", &["line 1", "before the first AC"]);
+    import_refused(
+        "openair",
+        "AN NOWHERE\n",
+        &["line 1", "before the first AC"],
+    );
 }
 
 #[test]
@@ -865,13 +913,20 @@ fn the_good_grib_fixture_is_accepted() {
         &["simulate", &plan, "--weather", &g, "--out", &out],
         s.dir.path(),
     );
-    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
     assert!(s.path("out/summary.json").is_file());
 }
 
 #[test]
 fn grib_random_bytes_are_refused() {
-    let bytes: Vec<u8> = (0u32..4000).map(|i| (i.wrapping_mul(2_654_435_761) >> 13) as u8).collect();
+    let bytes: Vec<u8> = (0u32..4000)
+        .map(|i| (i.wrapping_mul(2_654_435_761) >> 13) as u8)
+        .collect();
     let err = grib_refused(&bytes, &standard_plan(), &["weather.grib2"]);
     assert!(err.contains("GRIB"), "{err}");
 }
@@ -894,7 +949,10 @@ fn grib_corrupt_length_names_the_message() {
     // The total length (octets 9–16) of the first message: a length far beyond the file.
     g[9] = 0x7f;
     let err = grib_refused(&g, &standard_plan(), &["weather.grib2", "message 1"]);
-    assert!(!err.contains("corrupt GRIB2 message (decoder failed"), "{err}");
+    assert!(
+        !err.contains("corrupt GRIB2 message (decoder failed"),
+        "{err}"
+    );
 }
 
 #[test]
@@ -916,20 +974,31 @@ fn grib_with_a_broken_magic_skips_it_and_names_what_is_missing() {
     grib_refused(
         &g,
         &standard_plan(),
-        &["weather.grib2", "valid time 2026-05-01T12:00:00", "no TMP at 1000 hPa"],
+        &[
+            "weather.grib2",
+            "valid time 2026-05-01T12:00:00",
+            "no TMP at 1000 hPa",
+        ],
     );
 }
 
 #[test]
 fn grib_missing_vgrd_is_refused_and_says_so() {
-    let err = grib_refused(&grib_without_vgrd(), &standard_plan(), &["weather.grib2", "VGRD"]);
+    let err = grib_refused(
+        &grib_without_vgrd(),
+        &standard_plan(),
+        &["weather.grib2", "VGRD"],
+    );
     assert!(!err.contains("internal"), "{err}");
 }
 
 #[test]
 fn weather_info_on_random_bytes_is_refused() {
     let s = Scratch::new();
-    let g = s.write("junk.grib2", b"GRIB this is not a GRIB2 message at all".repeat(3));
+    let g = s.write(
+        "junk.grib2",
+        b"GRIB this is not a GRIB2 message at all".repeat(3),
+    );
     refused(&run(&["weather", "info", &g], s.dir.path()), &[&g]);
 }
 
@@ -937,7 +1006,11 @@ fn weather_info_on_random_bytes_is_refused() {
 fn launch_outside_the_weather_in_space_is_refused() {
     // The fixture covers 38..41°N, 79..76°W; launch from 45°N.
     let p = standard_plan().replace("latitude = 39.5", "latitude = 45.0");
-    let err = grib_refused(&good_grib(), &p, &["plan.toml", "launch", "outside the weather"]);
+    let err = grib_refused(
+        &good_grib(),
+        &p,
+        &["plan.toml", "launch", "outside the weather"],
+    );
     assert!(err.contains("45.0000°N"), "{err}");
 }
 
@@ -947,14 +1020,22 @@ fn launch_far_outside_the_weather_in_space_is_refused() {
     let p = standard_plan()
         .replace("latitude = 39.5", "latitude = -30.0")
         .replace("longitude = -77.5", "longitude = 100.0");
-    grib_refused(&good_grib(), &p, &["weather.grib2", "grid", "the files cover"]);
+    grib_refused(
+        &good_grib(),
+        &p,
+        &["weather.grib2", "grid", "the files cover"],
+    );
 }
 
 #[test]
 fn launch_outside_the_weather_in_time_is_refused() {
     // The run is 2026-05-01T12Z + 0..9 h; launch three days later.
     let p = standard_plan().replace("2026-05-01T14:00:00Z", "2026-05-04T14:00:00Z");
-    grib_refused(&good_grib(), &p, &["weather.grib2", "valid times", "the flight needs"]);
+    grib_refused(
+        &good_grib(),
+        &p,
+        &["weather.grib2", "valid times", "the flight needs"],
+    );
 }
 
 #[test]
@@ -1043,11 +1124,21 @@ fn the_constant_grib_fixture_is_accepted() {
         &["simulate", &plan, "--weather", &g, "--out", &out],
         s.dir.path(),
     );
-    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
     // And the patcher leaves a grid it does not change valid.
     let g = s.write("same.grib2", claim_points(constant_grib(), 7, 7));
     let o = run(&["weather", "info", &g], s.dir.path());
-    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
 }
 
 #[test]
@@ -1076,11 +1167,21 @@ fn grib_cube_too_large_for_memory_is_refused_before_allocating() {
     let s = Scratch::new();
     let g = s.write("big.grib2", claim_points(constant_grib(), 16_000, 16_000));
     let o = run(&["weather", "info", &g], s.dir.path());
-    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
     // Unusable files are described with the reason, not refused.
     let g = s.write("huge.grib2", claim_points(constant_grib(), 50_000, 50_000));
     let o = run(&["weather", "info", &g], s.dir.path());
-    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
     let info = String::from_utf8_lossy(&o.stdout);
     assert!(info.contains("larger than habrisk reads"), "{info}");
 }
@@ -1103,7 +1204,10 @@ fn openair_non_finite_or_negative_flight_level_names_the_line() {
 #[test]
 fn faa_non_finite_limit_names_the_feature() {
     for v in ["nan", "inf", "-12", "1e9"] {
-        let f = read("faa_adds.geojson").replace("\"UPPER_VAL\": \"17999\"", &format!("\"UPPER_VAL\": \"{v}\""));
+        let f = read("faa_adds.geojson").replace(
+            "\"UPPER_VAL\": \"17999\"",
+            &format!("\"UPPER_VAL\": \"{v}\""),
+        );
         let f = f.replace("\"UPPER_CODE\": \"MSL\"", "\"UPPER_CODE\": \"AGL\"");
         import_refused("faa", &f, &["feature #1 (R-9999 TEST)", "UPPER"]);
     }
@@ -1127,7 +1231,10 @@ fn deeply_nested_json_and_toml_are_refused() {
             "]".repeat(100_000)
         ),
     );
-    refused(&run(&["zones", "check", &z], s.dir.path()), &[&z, "recursion limit"]);
+    refused(
+        &run(&["zones", "check", &z], s.dir.path()),
+        &[&z, "recursion limit"],
+    );
     let plan = s.write(
         "deep.toml",
         format!("a = {}{}", "[".repeat(100_000), "]".repeat(100_000)),

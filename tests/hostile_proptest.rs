@@ -52,10 +52,19 @@ fn no_panic<T>(
     let before = PANICS.with(Cell::get);
     let r = f();
     let after = PANICS.with(Cell::get);
-    prop_assert_eq!(before, after, "a panic was raised (and caught) inside the parser");
+    prop_assert_eq!(
+        before,
+        after,
+        "a panic was raised (and caught) inside the parser"
+    );
     if let Err(e) = r {
         let m = e.to_string();
-        prop_assert!(m.contains(file), "the message does not name {}: {}", file, m);
+        prop_assert!(
+            m.contains(file),
+            "the message does not name {}: {}",
+            file,
+            m
+        );
         if let habrisk::Error::Input { place, reason, .. } = &e {
             prop_assert!(!place.trim().is_empty(), "no place in: {}", m);
             prop_assert!(!reason.trim().is_empty(), "no reason in: {}", m);
@@ -122,14 +131,36 @@ const TOKENS: [&str; 30] = [
 
 #[derive(Clone, Debug)]
 enum Mutation {
-    Flip { pos: usize, bit: u8 },
-    Set { pos: usize, byte: u8 },
-    Insert { pos: usize, bytes: Vec<u8> },
-    Delete { pos: usize, len: usize },
-    Token { pos: usize, token: usize, replace: usize },
-    Truncate { pos: usize },
+    Flip {
+        pos: usize,
+        bit: u8,
+    },
+    Set {
+        pos: usize,
+        byte: u8,
+    },
+    Insert {
+        pos: usize,
+        bytes: Vec<u8>,
+    },
+    Delete {
+        pos: usize,
+        len: usize,
+    },
+    Token {
+        pos: usize,
+        token: usize,
+        replace: usize,
+    },
+    Truncate {
+        pos: usize,
+    },
     /// Copies a slice of the input elsewhere (duplicates keys, features, GRIB2 sections).
-    Duplicate { from: usize, len: usize, to: usize },
+    Duplicate {
+        from: usize,
+        len: usize,
+        to: usize,
+    },
 }
 
 fn mutation() -> impl Strategy<Value = Mutation> {
@@ -172,7 +203,11 @@ fn apply(base: &[u8], muts: &[Mutation]) -> Vec<u8> {
                 let e = (p + len).min(n);
                 b.drain(p..e);
             }
-            Mutation::Token { pos, token, replace } => {
+            Mutation::Token {
+                pos,
+                token,
+                replace,
+            } => {
                 let p = at(*pos);
                 let e = (p + replace).min(n);
                 b.splice(p..e, TOKENS[*token].bytes());
@@ -378,7 +413,10 @@ proptest! {
 fn the_seeds_are_valid() {
     FlightPlan::parse(PLAN, Path::new("plan.toml")).unwrap();
     FlightPlan::parse(STANDARD_PLAN, Path::new("plan.toml")).unwrap();
-    assert_eq!(ZoneSet::from_geojson_str(ZONES, "z").unwrap().zones.len(), 3);
+    assert_eq!(
+        ZoneSet::from_geojson_str(ZONES, "z").unwrap().zones.len(),
+        3
+    );
     Sounding::parse(SOUNDING, "s.csv", 0.0).unwrap();
     TemplateTexts::parse(TEMPLATE, "t.toml").unwrap();
     Manifest::parse(MANIFEST, "m.json").unwrap();
@@ -390,7 +428,12 @@ fn the_seeds_are_valid() {
         let p = dir.path().join(name);
         std::fs::write(&p, body).unwrap();
         let json = habrisk::geofence::import(format, &p).unwrap();
-        assert!(!ZoneSet::from_geojson_str(&json, name).unwrap().zones.is_empty());
+        assert!(
+            !ZoneSet::from_geojson_str(&json, name)
+                .unwrap()
+                .zones
+                .is_empty()
+        );
     }
     let p = dir.path().join("g.grib2");
     std::fs::write(&p, grib_seed()).unwrap();

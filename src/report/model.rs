@@ -154,7 +154,10 @@ impl TemplateTexts {
                     // Hardening (issue 8): count in bytes; `str::get` would give up (and count
                     // every line) on a span that does not start on a character boundary.
                     let before = text.as_bytes().get(..s.start).unwrap_or(text.as_bytes());
-                    format!("line {}", before.iter().filter(|&&b| b == b'\n').count() + 1)
+                    format!(
+                        "line {}",
+                        before.iter().filter(|&&b| b == b'\n').count() + 1
+                    )
                 })
                 .unwrap_or_else(|| "template".to_string());
             Error::input(file, place, e.message().to_string())
