@@ -437,6 +437,6 @@ fn the_seeds_are_valid() {
     }
     let p = dir.path().join("g.grib2");
     std::fs::write(&p, grib_seed()).unwrap();
-    load_gfs(&[p.clone()], None, None).unwrap();
+    load_gfs(std::slice::from_ref(&p), None, None).unwrap();
     load_gfs(&[p], Some(&grib_crop()), None).unwrap();
 }
