@@ -1243,3 +1243,51 @@ fn deeply_nested_json_and_toml_are_refused() {
     assert!(err.contains("recurs"), "{err}");
     s.assert_nothing_written();
 }
+
+// ---- nothing half-written -----------------------------------------------------------------
+
+#[test]
+fn a_killed_run_leaves_no_output_folder() {
+    let s = Scratch::new();
+    let plan = s.write("plan.toml", standard_plan());
+    let zones = s.s("zones.geojson");
+    let out = s.out();
+    let mut child = Command::new(env!("CARGO_BIN_EXE_habrisk"))
+        .args([
+            "assess",
+            &plan,
+            "--zones",
+            &zones,
+            "--members",
+            "5000000",
+            "--out",
+            &out,
+        ])
+        .current_dir(s.dir.path())
+        .env("RAYON_NUM_THREADS", "1")
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    // Wait until the run has started writing (its temporary folder exists), then kill it.
+    let started = std::time::Instant::now();
+    let temp_exists = || {
+        std::fs::read_dir(s.dir.path())
+            .unwrap()
+            .filter_map(|e| e.ok())
+            .any(|e| e.file_name().to_string_lossy().contains("habrisk-tmp"))
+    };
+    while !temp_exists() && started.elapsed().as_secs() < 60 {
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    assert!(
+        child.try_wait().unwrap().is_none(),
+        "the run ended before it was killed"
+    );
+    child.kill().unwrap();
+    child.wait().unwrap();
+    assert!(
+        !s.path("out").exists(),
+        "a killed run left an output folder"
+    );
+}
