@@ -440,3 +440,41 @@ fn the_seeds_are_valid() {
     load_gfs(std::slice::from_ref(&p), None, None).unwrap();
     load_gfs(&[p], Some(&grib_crop()), None).unwrap();
 }
+
+/// Found by cargo-fuzz (target `grib`, crash-15ddcac4…, input `77 79 c8`): one byte XORed with
+/// 0xC8 at offset 0x7779 mod the file length of the fuzz target's seed turns a field into
+/// run-length packing (template 5.200) whose parameters overflowed a shift inside the `grib`
+/// crate. Replayed here on the fuzz target's seed: every single-byte XOR with 0xC8 of the
+/// packing sections must be refused without a panic.
+#[test]
+fn grib_fuzz_crasher_run_length_shift_overflow() {
+    let grid = GridSpec {
+        ni: 4,
+        nj: 3,
+        lat_first_deg: 40.0,
+        lon_first_deg: 282.0,
+        dlat_deg: -0.5,
+        dlon_deg: 0.5,
+    };
+    let run = Utc.with_ymd_and_hms(2026, 5, 1, 12, 0, 0).unwrap();
+    let seed = standard_atmosphere_run(
+        run,
+        &grid,
+        &[0, 3],
+        &[100_000.0, 50_000.0, 1_000.0],
+        10.0,
+        -3.0,
+    )
+    .unwrap()
+    .bytes()
+    .to_vec();
+    let at = 0x7779 % seed.len();
+    let mut b = seed.clone();
+    b[at] ^= 0xC8;
+    grib(&b).unwrap();
+    for at in 0..seed.len().min(400) {
+        let mut b = seed.clone();
+        b[at] ^= 0xC8;
+        grib(&b).unwrap();
+    }
+}

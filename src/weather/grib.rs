@@ -1108,6 +1108,26 @@ fn decode(scan: &FileScan, file: &mut File, sub: usize, n_points: usize) -> Resu
             "grid point count differs from the other fields",
         ));
     }
+    // Hardening (issue 8, found by cargo-fuzz): the grib crate's run-length decoder (template
+    // 5.200) computes `(1u16 << bits) - (max_level + 1)` unchecked, which panics (or, without
+    // overflow checks, wraps into garbage) for 16 or more bits or a maximum level value that
+    // does not fit them. Section 5 octet 12 is the bit count, octets 13–14 the maximum level.
+    if meta.drt == 200 {
+        let bits = s5.get(11).copied().unwrap_or(0);
+        let max_level = s5
+            .get(12..14)
+            .map_or(u32::MAX, |b| u32::from(u16::from_be_bytes([b[0], b[1]])));
+        if !(1..=15).contains(&bits) || max_level + 1 >= 1u32 << bits {
+            return Err(Error::input(
+                &name,
+                &place,
+                format!(
+                    "corrupt run-length packing (template 5.200): {bits} bits per value cannot \
+                     hold levels up to {max_level}"
+                ),
+            ));
+        }
+    }
     let out = catch_unwind(AssertUnwindSafe(
         || -> std::result::Result<Vec<f32>, String> {
             let dec = grib::Grib2SubmessageDecoder::new(n_points, s5, s6, s7)
