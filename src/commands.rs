@@ -192,6 +192,15 @@ fn check_options(opts: &AssessOptions) -> Result<()> {
             "need at least 1 member",
         ));
     }
+    if let Some(n) = opts.threads
+        && !(1..=MAX_THREADS).contains(&n)
+    {
+        return Err(Error::input(
+            "command line",
+            "--threads",
+            format!("{n} threads: use 1 to {MAX_THREADS}"),
+        ));
+    }
     if let Some(c) = opts.confidence
         && !(c > 0.5 && c < 1.0)
     {
@@ -203,6 +212,10 @@ fn check_options(opts: &AssessOptions) -> Result<()> {
     }
     Ok(())
 }
+
+/// Most worker threads `--threads` accepts (far beyond any machine's cores; a larger number is a
+/// typo that would only make thousands of idle threads).
+pub const MAX_THREADS: usize = 1024;
 
 /// `habrisk assess` (with `--shard K/N`: one slice of the members, see [`shard`]).
 pub fn assess(opts: &AssessOptions, show_progress: bool) -> Result<AssessRun> {

@@ -125,11 +125,18 @@ fn run(cli: Cli) -> habrisk::Result<i32> {
     }
 }
 
+/// The message of the last panic, printed only when it reaches `main`.
+static LAST_PANIC: std::sync::Mutex<Option<String>> = std::sync::Mutex::new(None);
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
-    // A panic is a bug: say so in one line and exit 1, as the contract asks.
+    // A panic is a bug: say so in one line and exit 1, as the contract asks. The hook only
+    // records the message: the GRIB reader catches the grib crate's panics on corrupt files and
+    // reports them as bad input, and those must not print an "internal error" line.
     std::panic::set_hook(Box::new(|info| {
-        eprintln!("habrisk: internal error: {info}");
+        if let Ok(mut last) = LAST_PANIC.lock() {
+            *last = Some(info.to_string());
+        }
     }));
     let code = match std::panic::catch_unwind(|| run(cli)) {
         Ok(Ok(code)) => code,
@@ -137,7 +144,15 @@ fn main() -> ExitCode {
             eprintln!("habrisk: error: {e}");
             e.exit_code()
         }
-        Err(_) => 1,
+        Err(_) => {
+            let message = LAST_PANIC
+                .lock()
+                .ok()
+                .and_then(|m| m.clone())
+                .unwrap_or_else(|| "a panic".to_string());
+            eprintln!("habrisk: internal error: {message}");
+            1
+        }
     };
     ExitCode::from(u8::try_from(code).unwrap_or(1))
 }

@@ -292,6 +292,9 @@ fn simulate_writes_the_trajectory_contract() {
 fn usage_errors_exit_2() {
     let o = habrisk(&["assess"], &repo());
     assert_eq!(o.status.code(), Some(2));
+    let o = habrisk(&["assess", &starter(), "--threads", "0"], &repo());
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("--threads"), "{}", stderr(&o));
     let o = habrisk(&["assess", "/no/such/plan.toml"], &repo());
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("/no/such/plan.toml"), "{}", stderr(&o));
