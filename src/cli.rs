@@ -61,34 +61,51 @@ pub enum Command {
     },
 }
 
+/// The flags of every command that runs an ensemble: what it reads and how many members.
 #[derive(Args, Debug)]
-pub struct AssessArgs {
-    /// The flight plan (TOML).
-    pub plan: PathBuf,
+pub struct RunArgs {
     /// Zone files or folders (GeoJSON); repeatable. Default: the shipped `zones/` folder.
     #[arg(long = "zones", value_name = "PATH")]
     pub zones: Vec<PathBuf>,
     /// Weather files instead of the plan's: GFS GRIB2 files, or one sounding .csv; repeatable.
     #[arg(long = "weather", value_name = "FILE")]
     pub weather: Vec<PathBuf>,
-    /// Number of members (overrides [ensemble] members).
+    /// Number of members (overrides [ensemble] members; per slot for `window`).
     #[arg(long)]
     pub members: Option<u64>,
     /// Random seed (overrides [ensemble] seed).
     #[arg(long)]
     pub seed: Option<u64>,
+    /// Confidence level of intervals and the decision (overrides [decision] confidence).
+    #[arg(long)]
+    pub confidence: Option<f64>,
+    /// Worker threads, 1 to 1024 (default: all cores; RAYON_NUM_THREADS is respected).
+    #[arg(long)]
+    pub threads: Option<usize>,
+}
+
+/// The flags of every command that writes an output folder.
+#[derive(Args, Debug)]
+pub struct OutputArgs {
     /// Output folder; refused if it exists, unless --force.
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
     /// Replace an existing output folder.
     #[arg(long)]
     pub force: bool,
-    /// Confidence level of intervals and the decision (overrides [decision] confidence).
+    /// Print the summary as JSON on stdout instead of the table.
     #[arg(long)]
-    pub confidence: Option<f64>,
-    /// Worker threads (default: all cores; RAYON_NUM_THREADS is respected).
-    #[arg(long)]
-    pub threads: Option<usize>,
+    pub json: bool,
+}
+
+#[derive(Args, Debug)]
+pub struct AssessArgs {
+    /// The flight plan (TOML).
+    pub plan: PathBuf,
+    #[command(flatten)]
+    pub run: RunArgs,
+    #[command(flatten)]
+    pub output: OutputArgs,
     /// Report text blocks (operator, organization, compliance statement); default
     /// templates/report.toml.
     #[arg(long, value_name = "FILE")]
@@ -96,9 +113,6 @@ pub struct AssessArgs {
     /// A GeoJSON basemap drawn under the map (e.g. Natural Earth coastlines).
     #[arg(long, value_name = "FILE")]
     pub basemap: Option<PathBuf>,
-    /// Print the summary as JSON on stdout instead of the table.
-    #[arg(long)]
-    pub json: bool,
     /// Add members in looks doubling from --members up to --max-members, with α split over
     /// the looks, and stop at the first look where every zone is decided.
     #[arg(long, requires = "max_members")]
@@ -125,33 +139,11 @@ pub struct WindowArgs {
     /// Step between slots: 30m, 1h, 3600s, 1h30m.
     #[arg(long)]
     pub every: String,
-    /// Zone files or folders (GeoJSON); repeatable. Default: the shipped `zones/` folder.
-    #[arg(long = "zones", value_name = "PATH")]
-    pub zones: Vec<PathBuf>,
-    /// Weather files instead of the plan's; repeatable.
-    #[arg(long = "weather", value_name = "FILE")]
-    pub weather: Vec<PathBuf>,
-    /// Members per slot (overrides [ensemble] members).
-    #[arg(long)]
-    pub members: Option<u64>,
-    /// Random seed (overrides [ensemble] seed).
-    #[arg(long)]
-    pub seed: Option<u64>,
-    /// Confidence level (overrides [decision] confidence).
-    #[arg(long)]
-    pub confidence: Option<f64>,
-    /// Worker threads (default: all cores).
-    #[arg(long)]
-    pub threads: Option<usize>,
-    /// Output folder for window.csv, window.json, window.pdf; refused if it exists, unless --force.
-    #[arg(long, value_name = "DIR")]
-    pub out: Option<PathBuf>,
-    /// Replace an existing output folder.
-    #[arg(long)]
-    pub force: bool,
-    /// Print window.json on stdout instead of the table.
-    #[arg(long)]
-    pub json: bool,
+    #[command(flatten)]
+    pub run: RunArgs,
+    /// window.csv, window.json and window.pdf go into --out; --json prints window.json.
+    #[command(flatten)]
+    pub output: OutputArgs,
 }
 
 #[derive(Args, Debug)]
@@ -161,15 +153,8 @@ pub struct SimulateArgs {
     /// Weather files instead of the plan's; repeatable.
     #[arg(long = "weather", value_name = "FILE")]
     pub weather: Vec<PathBuf>,
-    /// Output folder; refused if it exists, unless --force.
-    #[arg(long, value_name = "DIR")]
-    pub out: Option<PathBuf>,
-    /// Replace an existing output folder.
-    #[arg(long)]
-    pub force: bool,
-    /// Print the summary as JSON on stdout.
-    #[arg(long)]
-    pub json: bool,
+    #[command(flatten)]
+    pub output: OutputArgs,
 }
 
 #[derive(Subcommand, Debug)]

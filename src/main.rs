@@ -21,14 +21,14 @@ fn run(cli: Cli) -> habrisk::Result<i32> {
         Command::Assess(a) => {
             let opts = AssessOptions {
                 plan: a.plan,
-                zones: a.zones,
-                weather: a.weather,
-                members: a.members,
-                seed: a.seed,
-                out: a.out,
-                force: a.force,
-                confidence: a.confidence,
-                threads: a.threads,
+                zones: a.run.zones,
+                weather: a.run.weather,
+                members: a.run.members,
+                seed: a.run.seed,
+                out: a.output.out,
+                force: a.output.force,
+                confidence: a.run.confidence,
+                threads: a.run.threads,
                 template: a.template,
                 basemap: a.basemap,
                 command_line,
@@ -42,7 +42,7 @@ fn run(cli: Cli) -> habrisk::Result<i32> {
                 print!("{}", run.table);
                 return Ok(0);
             }
-            if a.json {
+            if a.output.json {
                 println!("{}", run.summary_json);
             } else {
                 print!("{}", run.table);
@@ -53,11 +53,11 @@ fn run(cli: Cli) -> habrisk::Result<i32> {
             let opts = SimulateOptions {
                 plan: s.plan,
                 weather: s.weather,
-                out: s.out,
-                force: s.force,
+                out: s.output.out,
+                force: s.output.force,
             };
             let run = commands::simulate(&opts)?;
-            if s.json {
+            if s.output.json {
                 println!("{}", run.summary_json);
             } else {
                 print!("{}", run.table);
@@ -91,17 +91,17 @@ fn run(cli: Cli) -> habrisk::Result<i32> {
                 from: w.from,
                 to: w.to,
                 every: w.every,
-                zones: w.zones,
-                weather: w.weather,
-                members: w.members,
-                seed: w.seed,
-                confidence: w.confidence,
-                threads: w.threads,
-                out: w.out,
-                force: w.force,
+                zones: w.run.zones,
+                weather: w.run.weather,
+                members: w.run.members,
+                seed: w.run.seed,
+                confidence: w.run.confidence,
+                threads: w.run.threads,
+                out: w.output.out,
+                force: w.output.force,
             };
             let run = commands::window(&opts, show_progress)?;
-            if w.json {
+            if w.output.json {
                 print!("{}", run.json);
             } else {
                 print!("{}", run.table);
