@@ -4,8 +4,8 @@
 //! direction the wind blows towards veers) and scaled by s: (u, v) ↦ (a u + b v, a v − b u) with
 //! a = s cos θ, b = s sin θ. Between columns habrisk interpolates a and b bilinearly (the
 //! rotation–scaling itself, rather than θ and s separately): exact at every column, continuous,
-//! equal to first order in θ, and it needs no trigonometry per evaluation — which made the
-//! standard profile 10 % faster.
+//! equal to first order in θ, and it needs no trigonometry per evaluation (in a profile of the
+//! standard profile, the per-evaluation `sin_cos` had been 11 % of the samples).
 //!
 //! The values of a column are a pure function of (seed, member, column) through a counter-based
 //! hash (SplitMix64 finalisers, Steele, Lea & Flood 2014), so the field needs no storage, no
