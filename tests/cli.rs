@@ -1,25 +1,11 @@
 //! The binary end to end, as a user runs it: the starter plan, the contract files, exit codes,
 //! determinism across thread counts, refusals.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::{Command, Output};
 
-fn habrisk(args: &[&str], cwd: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_habrisk"))
-        .args(args)
-        .current_dir(cwd)
-        .env_remove("RAYON_NUM_THREADS")
-        .output()
-        .expect("run habrisk")
-}
-
-fn repo() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-}
-
-fn starter() -> String {
-    repo().join("templates/flight.toml").display().to_string()
-}
+mod common;
+use common::{habrisk, repo, starter};
 
 fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()

@@ -3,27 +3,13 @@
 //! slot the weather does not cover, and their exit codes.
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
+
+mod common;
+use common::{habrisk, starter};
 
 use chrono::{TimeZone, Utc};
 use habrisk::weather::grib_writer::{GFS_LEVELS_PA, GridSpec, standard_atmosphere_run};
-
-fn habrisk(args: &[&str], cwd: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_habrisk"))
-        .args(args)
-        .current_dir(cwd)
-        .env_remove("RAYON_NUM_THREADS")
-        .output()
-        .expect("run habrisk")
-}
-
-fn repo() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-}
-
-fn starter() -> String {
-    repo().join("templates/flight.toml").display().to_string()
-}
 
 fn code(o: &Output) -> i32 {
     o.status.code().expect("exit code")
