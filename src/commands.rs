@@ -185,14 +185,24 @@ fn check_options(opts: &AssessOptions) -> Result<()> {
             "cannot be combined with --until-decided (the looks need every member's outcome): run fixed-size shards and merge them",
         ));
     }
-    if opts.members == Some(0) {
+    check_run_flags(opts.members, opts.confidence, opts.threads)
+}
+
+/// The checks of the flags every ensemble command shares (`--members`, `--confidence`,
+/// `--threads`), before anything is loaded.
+pub(crate) fn check_run_flags(
+    members: Option<u64>,
+    confidence: Option<f64>,
+    threads: Option<usize>,
+) -> Result<()> {
+    if members == Some(0) {
         return Err(Error::input(
             "command line",
             "--members",
             "need at least 1 member",
         ));
     }
-    if let Some(n) = opts.threads
+    if let Some(n) = threads
         && !(1..=MAX_THREADS).contains(&n)
     {
         return Err(Error::input(
@@ -201,7 +211,7 @@ fn check_options(opts: &AssessOptions) -> Result<()> {
             format!("{n} threads: use 1 to {MAX_THREADS}"),
         ));
     }
-    if let Some(c) = opts.confidence
+    if let Some(c) = confidence
         && !(c > 0.5 && c < 1.0)
     {
         return Err(Error::input(
@@ -243,14 +253,8 @@ pub fn assess(opts: &AssessOptions, show_progress: bool) -> Result<AssessRun> {
         threads: opts.threads,
         until_decided_max: opts.max_members.filter(|_| opts.until_decided),
     };
+    // ≥ 1: the plan refuses 0 members and check_run_flags refuses `--members 0`.
     let members = settings.members.unwrap_or(plan.members);
-    if members == 0 {
-        return Err(Error::input(
-            "command line",
-            "--members",
-            "need at least 1 member",
-        ));
-    }
     let bar = progress_bar(
         settings.until_decided_max.unwrap_or(members).max(members),
         show_progress,

@@ -281,6 +281,23 @@ fn usage_errors_exit_2() {
     let o = habrisk(&["assess", &starter(), "--threads", "0"], &repo());
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("--threads"), "{}", stderr(&o));
+    let o = habrisk(
+        &[
+            "window",
+            &starter(),
+            "--from",
+            "2026-05-02T12:00:00Z",
+            "--to",
+            "2026-05-02T13:00:00Z",
+            "--every",
+            "1h",
+            "--threads",
+            "0",
+        ],
+        &repo(),
+    );
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("--threads"), "{}", stderr(&o));
     let o = habrisk(&["assess", "/no/such/plan.toml"], &repo());
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("/no/such/plan.toml"), "{}", stderr(&o));

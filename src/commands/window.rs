@@ -186,22 +186,7 @@ pub fn window(opts: &WindowOptions, show_progress: bool) -> Result<WindowRun> {
     let to = parse_time(&opts.to, "--to")?;
     let every_s = parse_duration(&opts.every)?;
     let times = slots(from, to, every_s)?;
-    if opts.members == Some(0) {
-        return Err(Error::input(
-            "command line",
-            "--members",
-            "need at least 1 member",
-        ));
-    }
-    if let Some(c) = opts.confidence
-        && !(c > 0.5 && c < 1.0)
-    {
-        return Err(Error::input(
-            "command line",
-            "--confidence",
-            format!("{c} is not between 0.5 and 1 (exclusive)"),
-        ));
-    }
+    super::check_run_flags(opts.members, opts.confidence, opts.threads)?;
     let plan_path = std::path::absolute(&opts.plan).unwrap_or_else(|_| opts.plan.clone());
     let plan = FlightPlan::load(&plan_path)?;
     let zone_paths = if opts.zones.is_empty() {
