@@ -10,8 +10,7 @@
 use std::path::Path;
 
 use chrono::{DateTime, Utc};
-use habrisk::assess::{launch_site, load_weather, profile_models};
-use habrisk::ensemble::{EnsembleSpec, NoZones, nominal_track};
+use habrisk::assess::{load_weather, nominal_flight};
 use habrisk::plan::FlightPlan;
 
 /// Mean Earth radius, m (the integrator's R).
@@ -37,22 +36,10 @@ struct Row {
 
 fn fly(plan: &FlightPlan, dt: f64) -> habrisk::Result<Row> {
     let weather = load_weather(plan, &[])?;
-    let (models, _) = profile_models(plan, weather.as_ref())?;
-    let spec = EnsembleSpec {
-        weather: weather.as_ref(),
-        models: models.as_ref(),
-        zones: &NoZones,
-        uncertainty: &plan.uncertainty,
-        seed: plan.seed,
-        launch: launch_site(plan),
-        time_step_s: dt,
-        max_duration_s: plan.flight.max_duration_s,
-        keep_paths_below: 0,
-        keep_every_s: 0.0,
-    };
+    let mut plan = plan.clone();
+    plan.flight.time_step_s = dt;
     let start = std::time::Instant::now();
-    let (r, _) = nominal_track(&spec)
-        .ok_or_else(|| habrisk::Error::Internal("launch outside the weather".to_string()))?;
+    let (r, _) = nominal_flight(&plan, weather.as_ref())?;
     let seconds = start.elapsed().as_secs_f64();
     Ok(Row {
         dt,

@@ -132,6 +132,31 @@ pub fn check_launch(plan: &FlightPlan, weather: &dyn Weather) -> Result<()> {
     ))
 }
 
+/// The nominal flight of a plan (every factor 1, no wind error, no zones) at the plan's time
+/// step, with every integration point: what `simulate` writes and the convergence study flies.
+/// A launch outside the weather is bad input, as for `assess`.
+pub fn nominal_flight(
+    plan: &FlightPlan,
+    weather: &dyn Weather,
+) -> Result<(FlightResult, Vec<TrackPoint>)> {
+    check_launch(plan, weather)?;
+    let (models, _) = profile_models(plan, weather)?;
+    let spec = EnsembleSpec {
+        weather,
+        models: models.as_ref(),
+        zones: &crate::ensemble::NoZones,
+        uncertainty: &plan.uncertainty,
+        seed: plan.seed,
+        launch: launch_site(plan),
+        time_step_s: plan.flight.time_step_s,
+        max_duration_s: plan.flight.max_duration_s,
+        keep_paths_below: 0,
+        keep_every_s: 0.0,
+    };
+    ensemble::nominal_track(&spec)
+        .ok_or_else(|| Error::Internal("the covered launch could not be flown".to_string()))
+}
+
 /// The physical profile's models: the paper's balloon, the ballistic descent.
 struct PhysicalModels {
     balloon: PhysicalBalloon,

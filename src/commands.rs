@@ -7,7 +7,6 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 
 use crate::assess::{self, AssessSettings, Assessment, FlightSummary, Summary};
-use crate::ensemble::{self, EnsembleSpec, NoZones};
 use crate::error::{Error, Result};
 use crate::geofence::{ZoneIndex, ZoneSet};
 use crate::outcome::{Decision, FlightStatus};
@@ -664,22 +663,7 @@ pub fn simulate(opts: &SimulateOptions) -> Result<SimulateRun> {
         }),
         opts.force,
     )?;
-    assess::check_launch(&plan, weather.as_ref())?;
-    let (models, _) = assess::profile_models(&plan, weather.as_ref())?;
-    let spec = EnsembleSpec {
-        weather: weather.as_ref(),
-        models: models.as_ref(),
-        zones: &NoZones,
-        uncertainty: &plan.uncertainty,
-        seed: plan.seed,
-        launch: assess::launch_site(&plan),
-        time_step_s: plan.flight.time_step_s,
-        max_duration_s: plan.flight.max_duration_s,
-        keep_paths_below: 0,
-        keep_every_s: 0.0,
-    };
-    let (result, track) = ensemble::nominal_track(&spec)
-        .ok_or_else(|| Error::Internal("the covered launch could not be flown".to_string()))?;
+    let (result, track) = assess::nominal_flight(&plan, weather.as_ref())?;
     let summary = FlightSummary::of(&result);
     let summary_json = to_json(&summary)?;
     let t0 = result.launch.point.time_unix_s;

@@ -5,8 +5,7 @@
 
 use std::path::Path;
 
-use habrisk::assess::{launch_site, load_weather, profile_models};
-use habrisk::ensemble::{EnsembleSpec, NoZones, nominal_track};
+use habrisk::assess::{load_weather, nominal_flight};
 use habrisk::flight::integrator::FlightResult;
 use habrisk::outcome::FlightStatus;
 use habrisk::plan::{DEFAULT_TIME_STEP_S, FlightPlan};
@@ -28,20 +27,9 @@ fn starter_plan(launch: &str) -> FlightPlan {
 
 fn fly(plan: &FlightPlan, dt: f64) -> (FlightResult, Vec<habrisk::flight::integrator::TrackPoint>) {
     let weather = load_weather(plan, &[]).expect("weather");
-    let (models, _) = profile_models(plan, weather.as_ref()).expect("models");
-    let spec = EnsembleSpec {
-        weather: weather.as_ref(),
-        models: models.as_ref(),
-        zones: &NoZones,
-        uncertainty: &plan.uncertainty,
-        seed: plan.seed,
-        launch: launch_site(plan),
-        time_step_s: dt,
-        max_duration_s: plan.flight.max_duration_s,
-        keep_paths_below: 0,
-        keep_every_s: 0.0,
-    };
-    nominal_track(&spec).expect("covered launch")
+    let mut plan = plan.clone();
+    plan.flight.time_step_s = dt;
+    nominal_flight(&plan, weather.as_ref()).expect("covered launch")
 }
 
 fn check(launch: &str) {
