@@ -5,7 +5,8 @@
 //! dt = 16, 8, 4, 2, 1, 0.5 s, and prints landing, burst altitude, flight time and the landing
 //! shift against the next-smaller step (great-circle distance, Haversine, m).
 //!
-//! Run: `cargo run --release --example convergence [-- DT...]` (other steps, largest first).
+//! Run: `cargo run --release --example convergence [-- [--plan FILE] DT...]` (another plan,
+//! other steps, largest first).
 
 use std::path::Path;
 
@@ -52,12 +53,19 @@ fn fly(plan: &FlightPlan, dt: f64) -> habrisk::Result<Row> {
 }
 
 fn main() -> habrisk::Result<()> {
-    let base = FlightPlan::load(Path::new("templates/flight.toml"))?;
+    let mut args: Vec<String> = std::env::args().skip(1).collect();
+    // `--plan FILE`: another plan (e.g. one on a GFS file that covers both launches).
+    let plan_path = match args.iter().position(|a| a == "--plan") {
+        Some(i) if i + 1 < args.len() => {
+            let p = args.remove(i + 1);
+            args.remove(i);
+            p
+        }
+        _ => "templates/flight.toml".to_string(),
+    };
+    let base = FlightPlan::load(Path::new(&plan_path))?;
     // Steps from the command line (largest first), else the study's.
-    let mut steps: Vec<f64> = std::env::args()
-        .skip(1)
-        .filter_map(|a| a.parse().ok())
-        .collect();
+    let mut steps: Vec<f64> = args.iter().filter_map(|a| a.parse().ok()).collect();
     if steps.is_empty() {
         steps = vec![16.0, 8.0, 4.0, 2.0, 1.0, 0.5];
     }

@@ -176,16 +176,16 @@ pub struct FlightPlan {
 
 /// Default RK4 step, s, set by the convergence study (docs/convergence.md,
 /// `cargo run --release --example convergence`, checked by `tests/convergence.rs`): on the
-/// starter plan with the thermal model on, halving 4 s moves the landing by millimetres by day
-/// and by night (criterion: < 50 m). The limit is not accuracy but the stability of RK4 on the
-/// film temperature (time constant ≈ 2.7 s high up): the daytime flight goes unstable from about
-/// 9 s, so 4 s keeps a factor of about two.
-pub const DEFAULT_TIME_STEP_S: f64 = 4.0;
-/// Largest RK4 step accepted for the physical profile with the thermal model on, s: the
-/// convergence study finds the film temperature's RK4 integration unstable from about 9 s (the
-/// landing 7 m off at 9 s, 945 m at 10 s, no burst at all at 16 s), so habrisk refuses steps
-/// that could be there rather than report a wrong flight.
-pub const MAX_THERMAL_TIME_STEP_S: f64 = 6.0;
+/// starter plan with the thermal model on, halving 20 s moves the landing by 0.08 m by day and
+/// 0.6 m by night on the built-in weather, 1.2 m and 6.1 m on the real GFS file, 3.8 m and 4.7 m
+/// for a 50 g balloon (criterion: < 50 m). The stiff temperatures are integrated exponentially
+/// (src/flight/integrator.rs), so the step is limited by accuracy, not stability.
+pub const DEFAULT_TIME_STEP_S: f64 = 20.0;
+/// Largest RK4 step accepted for the physical profile with the thermal model on, s: the largest
+/// step at which the convergence study found the landing moving less than 50 m when the step
+/// halves for every plan it flew (33 m for a 50 g balloon at night); at 120 s that landing moves
+/// 0.7 km, so longer steps are refused rather than risk a wrong flight.
+pub const MAX_THERMAL_TIME_STEP_S: f64 = 60.0;
 /// Default limit on a member's flight time, s (6 h; a latex flight lasts 2–4 h).
 pub const DEFAULT_MAX_DURATION_S: f64 = 6.0 * 3600.0;
 
@@ -544,7 +544,7 @@ impl FlightPlan {
             return Err(v.err(
                 "flight.time_step",
                 format!(
-                    "{time_step_s} s is too long with the thermal model on: RK4 on the film temperature is unstable above about 9 s (docs/convergence.md); use at most {MAX_THERMAL_TIME_STEP_S} s, or [thermal] enabled = false"
+                    "{time_step_s} s is too long with the thermal model on: the convergence study (docs/convergence.md) verifies steps up to {MAX_THERMAL_TIME_STEP_S} s, and at 120 s a small balloon's landing already moves 0.7 km when the step halves; use at most {MAX_THERMAL_TIME_STEP_S} s, or [thermal] enabled = false"
                 ),
             ));
         }
@@ -777,14 +777,14 @@ descent_rate = 5.0
     }
 
     #[test]
-    fn an_unstable_thermal_step_is_refused() {
+    fn a_thermal_step_beyond_the_verified_range_is_refused() {
         let plan = r#"
 [launch]
 time = "2024-01-01T01:00:00Z"
 latitude = 39.0
 longitude = -76.9
 [flight]
-time_step = 16.0
+time_step = 90.0
 [balloon]
 type = "k1500"
 neck_lift = 2.0
@@ -795,11 +795,13 @@ descent_rate = 5.0
 "#;
         let m = message(plan);
         assert!(
-            m.contains("flight.time_step") && m.contains("unstable"),
+            m.contains("flight.time_step") && m.contains("at most 60 s"),
             "{m}"
         );
         let off = plan.replace("[payload]", "[thermal]\nenabled = false\n[payload]");
-        assert_eq!(parse(&off).unwrap().flight.time_step_s, 16.0);
+        assert_eq!(parse(&off).unwrap().flight.time_step_s, 90.0);
+        let ok = plan.replace("time_step = 90.0", "time_step = 60.0");
+        assert_eq!(parse(&ok).unwrap().flight.time_step_s, 60.0);
     }
 
     #[test]

@@ -1,7 +1,9 @@
 //! The default RK4 step meets the convergence criterion of the study (docs/convergence.md,
 //! `examples/convergence.rs`): on the starter plan `templates/flight.toml` (physical profile,
 //! thermal model on, built-in weather), flown nominally, halving `DEFAULT_TIME_STEP_S` moves the
-//! landing by less than 50 m, for a daytime and a night launch. Deterministic (no timing).
+//! landing by less than 50 m, for a daytime and a night launch, with the starter's k3000 and with
+//! the smallest balloon of the table. Deterministic (no timing). The same on the real GFS file:
+//! tests/physics_real_data.rs.
 
 use std::path::Path;
 
@@ -32,8 +34,31 @@ fn fly(plan: &FlightPlan, dt: f64) -> (FlightResult, Vec<habrisk::flight::integr
     nominal_flight(&plan, weather.as_ref()).expect("covered launch")
 }
 
+/// The starter plan with a 50 g balloon (k50, 0.15 kg neck lift, 50 g payload, 3 m/s): the
+/// smallest balloon of the table, whose gas has the shortest thermal time constant.
+fn small_balloon_plan(launch: &str) -> FlightPlan {
+    let path = Path::new("templates/flight.toml");
+    let text = std::fs::read_to_string(path).expect("starter plan");
+    let text = text
+        .replace("type = \"k3000\"", "type = \"k50\"")
+        .replace("gas_mass = 2.657", "neck_lift = 0.15")
+        .replace("mass = 7.77", "mass = 0.05")
+        .replace("descent_rate = 5.5", "descent_rate = 3.0");
+    let mut plan = FlightPlan::parse(&text, path).expect("small-balloon plan");
+    assert_eq!(
+        plan.balloon.as_ref().and_then(|b| b.type_code.as_deref()),
+        Some("k50")
+    );
+    plan.launch.time = launch.parse().expect("time");
+    plan
+}
+
 fn check(launch: &str) {
-    let plan = starter_plan(launch);
+    check_plan(&starter_plan(launch), launch, "k3000");
+}
+
+fn check_plan(plan: &FlightPlan, launch: &str, code: &str) {
+    let plan = plan.clone();
     let (a, _) = fly(&plan, DEFAULT_TIME_STEP_S);
     let (b, track) = fly(&plan, DEFAULT_TIME_STEP_S / 2.0);
     assert_eq!(a.status, FlightStatus::Landed);
@@ -48,8 +73,8 @@ fn check(launch: &str) {
     assert!(shift < 50.0, "{launch}: {shift} m");
     // The burst is located inside its step: the balloon is then at its burst diameter.
     let burst = b.burst.expect("burst");
-    let d = habrisk::physics::balloons::lookup("k3000")
-        .expect("k3000")
+    let d = habrisk::physics::balloons::lookup(code)
+        .expect("table balloon")
         .burst_diameter_m;
     let at_burst = track
         .iter()
@@ -77,4 +102,11 @@ fn halving_the_default_step_moves_a_daytime_landing_less_than_50_m() {
 #[test]
 fn halving_the_default_step_moves_a_night_landing_less_than_50_m() {
     check("2026-05-02T04:00:00Z");
+}
+
+#[test]
+fn halving_the_default_step_moves_a_small_balloon_landing_less_than_50_m() {
+    for launch in ["2026-05-02T14:00:00Z", "2026-05-02T04:00:00Z"] {
+        check_plan(&small_balloon_plan(launch), launch, "k50");
+    }
 }

@@ -571,44 +571,75 @@ fn rates_are_finite_over_the_flight_envelope() {
     assert_eq!(G0, 9.80665);
 }
 
-/// The thermal equations must not be stiff at the integrator's default step: for RK4 the decay
-/// rate λ = −∂(dT/dt)/∂T times the step must stay below 2.78 (the real-axis stability limit).
-/// λ is largest for the film high up, where it is thin-walled and radiates from 100+ m².
+/// The stiff thermal modes are integrated exactly (exponential RK4, src/flight/integrator.rs)
+/// from the λ = −∂(dT/dt)/∂T the ascent reports for the film and the gas, so those must be the
+/// derivatives: the film's exactly, the gas's within 15 % (7 % found; it holds the gas properties, the
+/// radius and the ascent rate fixed; the integrator is exact for any λ, the true one only makes
+/// the rest non-stiff). Checked by finite differences for every balloon of the table (payload and
+/// neck lift in proportion to its mass), by day and by night, from the ground to burst. The
+/// largest rates (film 0.45/s for an h600 at 30 km, gas 0.09/s for a k50) are why plain RK4
+/// would need steps under 6 s (and 30 s);
+/// tests/convergence.rs shows the landing converged at the 20 s default.
 #[test]
-fn thermal_rates_are_not_stiff_at_the_default_step() {
-    let b = balloon("type = \"k1500\"\nneck_lift = 2.0", 1.0, true).expect("plan");
-    let a = b.ascent(&b.nominal_draw());
+fn the_thermal_relaxation_rates_are_the_derivatives_of_the_rates() {
     let noon = unix("2024-06-21T17:09:00Z");
-    let mut worst: (f64, f64, &str) = (0.0, 0.0, "");
-    for z in [
-        0.0, 5_000.0, 10_000.0, 15_000.0, 20_000.0, 25_000.0, 30_000.0, 34_000.0,
-    ] {
-        let at = conditions(noon, z);
-        let t = at.air.temperature_k;
-        let (tg, tf) = (t + 10.0, t + 20.0);
-        let h = 0.01;
-        let r0 = a.rates(&state(z, tg, tf), &at);
-        let rf = a.rates(&state(z, tg, tf + h), &at);
-        let rg = a.rates(&state(z, tg + h, tf), &at);
-        let lambda_f = -(rf.film_temperature_rate_k_per_s - r0.film_temperature_rate_k_per_s) / h;
-        let lambda_g = -(rg.gas_temperature_rate_k_per_s - r0.gas_temperature_rate_k_per_s) / h;
-        for (l, which) in [(lambda_f, "film"), (lambda_g, "gas")] {
-            if l > worst.0 {
-                worst = (l, z, which);
+    let midnight = unix("2024-06-21T05:09:00Z");
+    let mut worst = [(0.0f64, String::new()), (0.0f64, String::new())];
+    let mut largest_error: f64 = 0.0;
+    let mut flown = 0;
+    for t in habrisk::physics::balloons::table() {
+        let m = t.mass_kg;
+        let Ok(b) = balloon(
+            &format!("type = \"{}\"\nneck_lift = {}", t.code, 2.5 * m),
+            m,
+            true,
+        ) else {
+            continue;
+        };
+        flown += 1;
+        let a = b.ascent(&b.nominal_draw());
+        for time in [noon, midnight] {
+            for z in [0.0, 5e3, 10e3, 15e3, 20e3, 25e3, 30e3, 35e3] {
+                let at = conditions(time, z);
+                let air_t = at.air.temperature_k;
+                let (tg, tf) = (air_t + 10.0, air_t + 20.0);
+                if a.terminator(&state(z, tg, tf), &at).unwrap_or(0.0) >= 0.0 {
+                    break; // burst below this altitude
+                }
+                let h = 1e-3;
+                let r0 = a.rates(&state(z, tg, tf), &at);
+                let rf = a.rates(&state(z, tg, tf + h), &at);
+                let rg = a.rates(&state(z, tg + h, tf), &at);
+                let lambda_f =
+                    -(rf.film_temperature_rate_k_per_s - r0.film_temperature_rate_k_per_s) / h;
+                let lambda_g =
+                    -(rg.gas_temperature_rate_k_per_s - r0.gas_temperature_rate_k_per_s) / h;
+                let (film, gas) = (r0.film_relaxation_rate_per_s, r0.gas_relaxation_rate_per_s);
+                let where_ = format!("{} at {z} m", t.code);
+                assert!(
+                    (film - lambda_f).abs() < 1e-3 * lambda_f,
+                    "{where_}: film λ {film} vs {lambda_f}"
+                );
+                let error = (gas - lambda_g).abs() / lambda_g;
+                largest_error = largest_error.max(error);
+                assert!(error < 0.15, "{where_}: gas λ {gas} vs {lambda_g}");
+                for (k, l) in [lambda_f, lambda_g].into_iter().enumerate() {
+                    if l > worst[k].0 {
+                        worst[k] = (l, where_.clone());
+                    }
+                }
             }
         }
     }
     eprintln!(
-        "largest thermal decay rate {:.4}/s ({} at {} m): time constant {:.1} s",
-        worst.0,
-        worst.2,
-        worst.1,
-        1.0 / worst.0
+        "{flown} balloons: largest film λ {:.3}/s ({}), gas λ {:.3}/s ({}); gas λ within {:.1} %",
+        worst[0].0,
+        worst[0].1,
+        worst[1].0,
+        worst[1].1,
+        largest_error * 100.0
     );
-    assert!(
-        worst.0 * habrisk::plan::DEFAULT_TIME_STEP_S < 2.78,
-        "{worst:?}"
-    );
+    assert!(flown >= 30, "{flown}");
 }
 
 /// C_d continuity seen from the ascent rate: sweeping the net force in 0.1 % steps across both

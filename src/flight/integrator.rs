@@ -1,6 +1,18 @@
 //! Fixed-step classical RK4 over the state (lat, lon, alt, T_gas, T_film), with the stage's
 //! terminators located inside the step (not "at the last whole step").
 //!
+//! The film temperature is stiff (time constant 1/λ of a few seconds, against minutes for the
+//! flight), which would cap explicit RK4 near hλ = 2.78, i.e. a 7 s step, and a small balloon's
+//! gas high up has a time constant of 7 s. Each temperature's equation is therefore split as
+//! dT/dt = −λ T + N, with λ the model's `film_relaxation_rate_per_s` / `gas_relaxation_rate_per_s`
+//! at the start of the step and N = dT/dt + λ T, and the linear part is integrated exactly: the
+//! exponential time-differencing RK4 of S. M. Cox and P. C. Matthews, "Exponential time
+//! differencing for stiff systems", J. Comput. Phys. 176, 430–455 (2002), eqs 26–29, with the
+//! φ-function form of the weights of A.-K. Kassam and L. N. Trefethen, SIAM J. Sci. Comput. 26,
+//! 1214 (2005). For λ = 0 it is the classical RK4 exactly (same stages, same weights), and
+//! position and altitude are always integrated by the classical RK4. docs/convergence.md shows
+//! the landing converged to centimetres at steps where plain RK4 on the film diverges.
+//!
 //! Horizontal equations (DESIGN.md, paper III.A: the balloon moves with the wind):
 //! dφ/dt = v / (R + h), dλ/dt = u / ((R + h) cos φ), R = 6 371 009 m, φ and λ in radians.
 //! Events: after a step from y₀ to y₁ whose event function changes sign, the step length θh with
@@ -112,11 +124,85 @@ fn axpy(y: &Vector, h: f64, k: &Vector) -> Vector {
     out
 }
 
+/// Indices of the gas and film temperatures in the state vector.
+const GAS: usize = 3;
+const FILM: usize = 4;
+
 /// An evaluated point: the derivative and the conditions it was computed under.
 #[derive(Clone, Copy)]
 struct Eval {
     dy: Vector,
     at: Conditions,
+    /// λ of the gas and film equations, 1/s (see the module doc).
+    lambda: [f64; 2],
+}
+
+/// 1/k! for k = 0..22.
+const INV_FACTORIAL: [f64; 23] = {
+    let mut f = [1.0f64; 23];
+    let mut k = 1;
+    while k < 23 {
+        f[k] = f[k - 1] / k as f64;
+        k += 1;
+    }
+    f
+};
+
+/// φ₁, φ₂, φ₃ of z (φ₀ = eᶻ, φ_{k+1}(z) = (φ_k(z) − 1/k!)/z; φ_k(0) = 1/k!), for z ≤ 0: the
+/// Taylor series Σ zʲ/(j+k)! for |z| < 1 (where the recurrence would cancel), the recurrence
+/// otherwise (where it divides errors by |z| ≥ 1).
+fn phi123(z: f64) -> (f64, f64, f64) {
+    if z.abs() < 1.0 {
+        // Σ_{j=0}^{19} zʲ/(j+k)!: the first omitted term is below 1/20! ≈ 4e-19.
+        // Horner from the highest term down.
+        let (mut p1, mut p2, mut p3) = (0.0, 0.0, 0.0);
+        for j in (0..20).rev() {
+            p1 = p1 * z + INV_FACTORIAL[j + 1];
+            p2 = p2 * z + INV_FACTORIAL[j + 2];
+            p3 = p3 * z + INV_FACTORIAL[j + 3];
+        }
+        (p1, p2, p3)
+    } else {
+        let p1 = z.exp_m1() / z;
+        let p2 = (p1 - 1.0) / z;
+        let p3 = (p2 - 0.5) / z;
+        (p1, p2, p3)
+    }
+}
+
+/// The weights of one exponential RK4 step of length h for one component (Cox & Matthews 2002,
+/// eqs 26–29, in Kassam & Trefethen's φ form) with z = −λh:
+/// half-step stages u_n e^{z/2} + (h/2) φ₁(z/2) N, and
+/// u_{n+1} = eᶻ u_n + h[(φ₁ − 3φ₂ + 4φ₃) N₁ + 2(φ₂ − 2φ₃)(N₂ + N₃) + (4φ₃ − φ₂) N₄].
+/// At z = 0 these are RK4's 1, h/2, and h/6, h/3, h/6.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct ExponentialWeights {
+    /// e^{z/2}.
+    half_decay: f64,
+    /// (h/2) φ₁(z/2).
+    half_gain: f64,
+    /// eᶻ.
+    decay: f64,
+    /// h(φ₁ − 3φ₂ + 4φ₃), h(φ₂ − 2φ₃), h(4φ₃ − φ₂).
+    w1: f64,
+    w23: f64,
+    w4: f64,
+}
+
+impl ExponentialWeights {
+    fn new(lambda_per_s: f64, h: f64) -> ExponentialWeights {
+        let z = -lambda_per_s * h;
+        let (p1, p2, p3) = phi123(z);
+        let (half_p1, _, _) = phi123(0.5 * z);
+        ExponentialWeights {
+            half_decay: (0.5 * z).exp(),
+            half_gain: 0.5 * h * half_p1,
+            decay: z.exp(),
+            w1: h * (p1 - 3.0 * p2 + 4.0 * p3),
+            w23: h * (p2 - 2.0 * p3),
+            w4: h * (4.0 * p3 - p2),
+        }
+    }
 }
 
 struct Stepper<'a> {
@@ -167,17 +253,73 @@ impl Stepper<'_> {
                 rates.film_temperature_rate_k_per_s,
             ],
             at,
+            lambda: [
+                rates.gas_relaxation_rate_per_s,
+                rates.film_relaxation_rate_per_s,
+            ],
         })
     }
 
-    /// One RK4 step of length h from (t, y) whose first stage `k1` is already known.
-    fn step(&self, t: f64, y: &Vector, k1: &Vector, h: f64) -> Result<Vector, OutOfCoverage> {
+    /// One RK4 step of length h from (t, y) whose first stage `e0` is already known: classical
+    /// RK4, with the temperatures' linear parts integrated exactly when their λ > 0 (module
+    /// doc).
+    fn step(&self, t: f64, y: &Vector, e0: &Eval, h: f64) -> Result<Vector, OutOfCoverage> {
+        let k1 = &e0.dy;
+        if e0.lambda.iter().any(|&l| l > 0.0) {
+            return self.step_exponential(t, y, k1, e0.lambda, h);
+        }
         let k2 = self.eval(t + 0.5 * h, &axpy(y, 0.5 * h, k1))?.dy;
         let k3 = self.eval(t + 0.5 * h, &axpy(y, 0.5 * h, &k2))?.dy;
         let k4 = self.eval(t + h, &axpy(y, h, &k3))?.dy;
         let mut out = *y;
         for i in 0..N {
             out[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+        }
+        Ok(out)
+    }
+
+    /// [`Self::step`] with the gas and film components by exponential RK4 (Cox & Matthews
+    /// 2002, eqs 26–29): position and altitude see exactly the classical RK4 stages.
+    fn step_exponential(
+        &self,
+        t: f64,
+        y: &Vector,
+        k1: &Vector,
+        lambda: [f64; 2],
+        h: f64,
+    ) -> Result<Vector, OutOfCoverage> {
+        let thermal = [GAS, FILM];
+        let w = lambda.map(|l| ExponentialWeights::new(l, h));
+        // N = dT/dt + λ T of each temperature at a stage.
+        let n = |k: &Vector, u: &Vector| [0, 1].map(|j| k[thermal[j]] + lambda[j] * u[thermal[j]]);
+        let n1 = n(k1, y);
+        let mut a = axpy(y, 0.5 * h, k1);
+        for (j, &i) in thermal.iter().enumerate() {
+            a[i] = w[j].half_decay * y[i] + w[j].half_gain * n1[j];
+        }
+        let k2 = self.eval(t + 0.5 * h, &a)?.dy;
+        let n2 = n(&k2, &a);
+        let mut b = axpy(y, 0.5 * h, &k2);
+        for (j, &i) in thermal.iter().enumerate() {
+            b[i] = w[j].half_decay * y[i] + w[j].half_gain * n2[j];
+        }
+        let k3 = self.eval(t + 0.5 * h, &b)?.dy;
+        let n3 = n(&k3, &b);
+        let mut c = axpy(y, h, &k3);
+        for (j, &i) in thermal.iter().enumerate() {
+            c[i] = w[j].half_decay * a[i] + w[j].half_gain * (2.0 * n3[j] - n1[j]);
+        }
+        let k4 = self.eval(t + h, &c)?.dy;
+        let n4 = n(&k4, &c);
+        let mut out = *y;
+        for i in 0..N {
+            out[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+        }
+        for (j, &i) in thermal.iter().enumerate() {
+            out[i] = w[j].decay * y[i]
+                + w[j].w1 * n1[j]
+                + 2.0 * w[j].w23 * (n2[j] + n3[j])
+                + w[j].w4 * n4[j];
         }
         Ok(out)
     }
@@ -250,7 +392,7 @@ fn run_stage(
         if t >= setup.max_duration_s {
             return StageEnd::MaxTime(p0);
         }
-        let y1 = match stepper.step(t, &y, &e0.dy, h) {
+        let y1 = match stepper.step(t, &y, &e0, h) {
             Ok(v) => v,
             Err(OutOfCoverage) => return StageEnd::LeftCoverage(p0),
         };
@@ -267,7 +409,7 @@ fn run_stage(
             let mut side = 0i8;
             for _ in 0..30 {
                 let theta = (lo - glo * (hi - lo) / (ghi - glo)).clamp(lo, hi);
-                let yt = match stepper.step(t, &y, &e0.dy, theta * h) {
+                let yt = match stepper.step(t, &y, &e0, theta * h) {
                     Ok(v) => v,
                     Err(OutOfCoverage) => break,
                 };
@@ -372,4 +514,154 @@ pub fn fly(
         }),
         end,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::flight::VerticalRates;
+    use crate::weather::builtin::BuiltinWeather;
+
+    #[test]
+    fn phi_functions_match_their_closed_forms_and_limits() {
+        assert_eq!(phi123(0.0), (1.0, 0.5, 1.0 / 6.0));
+        // The closed forms, where they do not cancel.
+        for z in [-0.3, -0.999_999, -1.000_001, -2.0, -10.0, -60.0] {
+            let (p1, p2, p3) = phi123(z);
+            let e = f64::exp(z);
+            let c1 = (e - 1.0) / z;
+            let c2 = (e - 1.0 - z) / (z * z);
+            let c3 = (e - 1.0 - z - 0.5 * z * z) / (z * z * z);
+            for (a, b) in [(p1, c1), (p2, c2), (p3, c3)] {
+                assert!((a - b).abs() <= 1e-10 * b.abs(), "z {z}: {a} vs {b}");
+            }
+        }
+        // Near 0 (where the closed form of φ₃ is wrong in its first digit): two Taylor terms.
+        let z = -1e-6;
+        let (p1, p2, p3) = phi123(z);
+        assert!((p1 - (1.0 + z / 2.0)).abs() < 1e-12);
+        assert!((p2 - (0.5 + z / 6.0)).abs() < 1e-12);
+        assert!((p3 - (1.0 / 6.0 + z / 24.0)).abs() < 1e-12);
+        // No jump where the method changes.
+        let (a, b) = (phi123(-1.0 + 1e-12), phi123(-1.0 - 1e-12));
+        assert!(
+            (a.0 - b.0).abs() < 1e-12 && (a.1 - b.1).abs() < 1e-12 && (a.2 - b.2).abs() < 1e-12
+        );
+    }
+
+    #[test]
+    fn exponential_weights_are_rk4_at_zero_rate() {
+        let w = ExponentialWeights::new(0.0, 8.0);
+        assert_eq!((w.half_decay, w.decay), (1.0, 1.0));
+        assert!((w.half_gain - 4.0).abs() < 1e-15);
+        for x in [w.w1, w.w23, w.w4] {
+            assert!((x - 8.0 / 6.0).abs() < 1e-14, "{x}");
+        }
+    }
+
+    /// A film that relaxes at λ towards a temperature rising linearly in time, carried by a
+    /// balloon rising at 1 m/s: T' = −λ(T − a − b t), exactly T = a + b t − b/λ + (T₀ − a +
+    /// b/λ) e^{−λt}.
+    struct Relaxing {
+        lambda: f64,
+        report_lambda: bool,
+    }
+    const A_K: f64 = 250.0;
+    const B_K_PER_S: f64 = 0.01;
+
+    impl VerticalModel for Relaxing {
+        fn rates(&self, s: &FlightState, _at: &Conditions) -> VerticalRates {
+            VerticalRates {
+                vertical_speed_mps: 1.0,
+                film_temperature_rate_k_per_s: -self.lambda
+                    * (s.film_temperature_k - A_K - B_K_PER_S * s.t_s),
+                film_relaxation_rate_per_s: if self.report_lambda { self.lambda } else { 0.0 },
+                ..VerticalRates::default()
+            }
+        }
+        fn terminator(&self, s: &FlightState, _at: &Conditions) -> Option<f64> {
+            Some(s.alt_m - 2150.0)
+        }
+        fn radius_m(&self, _s: &FlightState, _at: &Conditions) -> f64 {
+            0.0
+        }
+    }
+
+    struct Falling;
+    impl VerticalModel for Falling {
+        fn rates(&self, _s: &FlightState, _at: &Conditions) -> VerticalRates {
+            VerticalRates {
+                vertical_speed_mps: -50.0,
+                ..VerticalRates::default()
+            }
+        }
+        fn terminator(&self, _s: &FlightState, _at: &Conditions) -> Option<f64> {
+            None
+        }
+        fn radius_m(&self, _s: &FlightState, _at: &Conditions) -> f64 {
+            0.0
+        }
+    }
+
+    /// The film at burst (t = 2000 s) after a flight at step h.
+    fn film_at_burst(model: &Relaxing, h: f64) -> f64 {
+        let weather = BuiltinWeather::new("midlatitude", 150.0).expect("built-in");
+        let setup = FlightSetup {
+            weather: &weather,
+            wind: &NoPerturbation,
+            launch_unix_s: 1.777e9,
+            time_step_s: h,
+            max_duration_s: 10_000.0,
+        };
+        let start = FlightState {
+            t_s: 0.0,
+            lat_deg: 39.0,
+            lon_deg: -77.0,
+            alt_m: 150.0,
+            gas_temperature_k: 288.0,
+            film_temperature_k: 280.0,
+        };
+        let r = fly(&setup, model, &Falling, start, &mut |_| {}).expect("covered");
+        let burst = r.burst.expect("burst");
+        assert!(
+            (burst.state.t_s - 2000.0).abs() < 1e-6,
+            "{}",
+            burst.state.t_s
+        );
+        burst.state.film_temperature_k
+    }
+
+    #[test]
+    fn a_stiff_film_is_integrated_exactly_at_long_steps() {
+        let lambda = 0.5; // 1/λ = 2 s, as stiff as the real film
+        let t = 2000.0;
+        let exact = A_K + B_K_PER_S * t - B_K_PER_S / lambda
+            + (280.0 - A_K + B_K_PER_S / lambda) * f64::exp(-lambda * t);
+        for h in [1.0, 8.0, 20.0, 50.0] {
+            let got = film_at_burst(
+                &Relaxing {
+                    lambda,
+                    report_lambda: true,
+                },
+                h,
+            );
+            assert!((got - exact).abs() < 1e-9, "h {h}: {got} vs {exact}");
+        }
+        // Plain RK4 (λ not reported) is fine at 1 s and diverges at 20 s (hλ = 10 > 2.78).
+        let plain = |h| {
+            film_at_burst(
+                &Relaxing {
+                    lambda,
+                    report_lambda: false,
+                },
+                h,
+            )
+        };
+        assert!((plain(1.0) - exact).abs() < 1e-6);
+        let diverged = plain(20.0);
+        assert!(
+            diverged.is_nan() || (diverged - exact).abs() > 1.0,
+            "{diverged}"
+        );
+    }
 }

@@ -41,6 +41,13 @@ pub struct VerticalRates {
     pub gas_temperature_rate_k_per_s: f64,
     /// dT_film/dt, K/s.
     pub film_temperature_rate_k_per_s: f64,
+    /// λ = −∂(dT_gas/dt)/∂T_gas ≥ 0, 1/s (or an approximation of it): the linear part of the
+    /// gas equation, which the integrator treats exactly (exponential RK4, see `integrator`);
+    /// 0 where there is none.
+    pub gas_relaxation_rate_per_s: f64,
+    /// λ = −∂(dT_film/dt)/∂T_film ≥ 0, 1/s: the same for the film equation, whose stiffness is
+    /// the reason for it.
+    pub film_relaxation_rate_per_s: f64,
 }
 
 /// The vertical part of one stage of flight.

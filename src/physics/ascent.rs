@@ -24,9 +24,9 @@ use super::drag::{DragModel, terminal_speed};
 use super::gas::GasProperties;
 use super::sun::{SunTable, sun_position};
 use super::thermal::{
-    CanopyState, FilmProperties, HeatFlows, default_ground_temperature_k,
-    film_temperature_rate_k_per_s, gas_temperature_rate_k_per_s, heat_flows,
-    radiation_environment_with_ground, sutherland_air_viscosity_pa_s,
+    CanopyState, FilmBalance, FilmProperties, HeatFlows, default_ground_temperature_k,
+    film_relaxation_rate_per_s, film_temperature_rate_k_per_s, gas_relaxation_rate_per_s,
+    gas_temperature_rate_k_per_s, radiation_environment_with_ground, sutherland_air_viscosity_pa_s,
 };
 
 /// What one ascent remembers between evaluations (only to save work: see the module doc).
@@ -234,10 +234,16 @@ impl PhysicalAscent {
                 film_temperature_k: state.film_temperature_k,
                 gas_temperature_k: t_g,
             };
-            let q = heat_flows(film, self.gas, air, &rad, &canopy_state);
+            let balance = FilmBalance::new(film, self.gas, air, &rad, &canopy_state);
+            let (q, slopes) = balance.flows_and_slopes(state.film_temperature_k);
             // eq 4: the film's mass is the balloon's.
             out.rates.film_temperature_rate_k_per_s =
                 film_temperature_rate_k_per_s(&q, film, self.balloon_mass_kg);
+            // The linear parts, which the integrator treats exactly (the film is stiff).
+            out.rates.film_relaxation_rate_per_s =
+                film_relaxation_rate_per_s(&slopes, film, self.balloon_mass_kg);
+            out.rates.gas_relaxation_rate_per_s =
+                gas_relaxation_rate_per_s(&slopes, self.gas, self.gas_mass_kg, air, w.speed_mps);
             // eq 6 with dV/dt solved (see thermal::gas_temperature_rate_k_per_s).
             out.rates.gas_temperature_rate_k_per_s = gas_temperature_rate_k_per_s(
                 q.convection_to_gas_w,

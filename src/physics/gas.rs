@@ -96,7 +96,12 @@ impl GasProperties {
     /// k = μ c_v (9γ − 5)/4 (R. B. Bird, W. E. Stewart, E. N. Lightfoot, *Transport Phenomena*,
     /// 2nd ed., eq 9.3-15). Helium at 273 K: 0.145 (measured 0.142); hydrogen: 0.163 (0.168).
     pub fn thermal_conductivity_w_per_m_k(&self, temperature_k: f64) -> f64 {
-        self.viscosity_pa_s(temperature_k) * self.cv_j_per_kg_k * (9.0 * self.gamma - 5.0) / 4.0
+        self.conductivity_from_viscosity_w_per_m_k(self.viscosity_pa_s(temperature_k))
+    }
+
+    /// [`Self::thermal_conductivity_w_per_m_k`] from the viscosity μ (Pa·s) already known.
+    pub fn conductivity_from_viscosity_w_per_m_k(&self, viscosity_pa_s: f64) -> f64 {
+        viscosity_pa_s * self.cv_j_per_kg_k * (9.0 * self.gamma - 5.0) / 4.0
     }
 
     /// Prandtl number μ c_p / k = 4γ/(9γ − 5) by the same relation (helium 2/3, hydrogen 0.74).

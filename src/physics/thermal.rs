@@ -280,31 +280,96 @@ pub fn forced_nusselt(reynolds: f64, prandtl: f64) -> f64 {
     2.0 + 0.47 * reynolds.max(0.0).sqrt() * super::balloon::cube_root(prandtl)
 }
 
-/// Rayleigh number Ra = g β |ΔT| D³ Pr / ν² with β = 1/T (ideal gas).
-fn rayleigh(
+/// g β D³ Pr / ν² with β = 1/T (ideal gas): the Rayleigh number per kelvin of temperature
+/// difference, Ra = this · |ΔT|, 1/K.
+fn rayleigh_per_kelvin(
     temperature_k: f64,
-    delta_t_k: f64,
     diameter_m: f64,
     kinematic_viscosity: f64,
     prandtl: f64,
 ) -> f64 {
-    G0 / temperature_k * delta_t_k.abs() * diameter_m.powi(3) * prandtl
-        / (kinematic_viscosity * kinematic_viscosity)
+    G0 / temperature_k * diameter_m.powi(3) * prandtl / (kinematic_viscosity * kinematic_viscosity)
+}
+
+/// Convection between the film and one fluid (the air outside, eq 12, or the gas inside, eq 13)
+/// with what does not depend on the film temperature evaluated once.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Convection {
+    /// The fluid's temperature, K.
+    fluid_temperature_k: f64,
+    /// k/D of the fluid, W/(m²·K).
+    k_over_d: f64,
+    /// Ra/|T_f − T_fluid|, 1/K.
+    rayleigh_per_k: f64,
+    /// Forced-convection Nusselt number (0 for the gas: natural convection only).
+    forced_nusselt: f64,
+}
+
+impl Convection {
+    /// Outside (eq 12): the larger of natural and forced convection, properties of the air at
+    /// its temperature, length scale the diameter.
+    fn air(air: &AirState, radius_m: f64, airspeed_mps: f64) -> Convection {
+        let t = air.temperature_k;
+        let d = 2.0 * radius_m;
+        let mu = sutherland_air_viscosity_pa_s(t);
+        let k = air_thermal_conductivity_w_per_m_k(t);
+        let pr = AIR_CP_J_PER_KG_K * mu / k;
+        // Re on the diameter, the same as eq 14's 2ρ r v/μ.
+        let re = air.density_kg_m3 * airspeed_mps.abs() * d / mu;
+        Convection {
+            fluid_temperature_k: t,
+            k_over_d: k / d,
+            rayleigh_per_k: rayleigh_per_kelvin(t, d, mu / air.density_kg_m3, pr),
+            forced_nusselt: forced_nusselt(re, pr),
+        }
+    }
+
+    /// Inside (eq 13): natural convection of the gas, properties of the gas at its temperature
+    /// and the outside pressure.
+    fn gas(
+        gas: &GasProperties,
+        pressure_pa: f64,
+        gas_temperature_k: f64,
+        radius_m: f64,
+    ) -> Convection {
+        let t = gas_temperature_k;
+        let d = 2.0 * radius_m;
+        let mu = gas.viscosity_pa_s(t);
+        let k = gas.conductivity_from_viscosity_w_per_m_k(mu);
+        let nu = mu / gas.density_kg_m3(pressure_pa, t);
+        Convection {
+            fluid_temperature_k: t,
+            k_over_d: k / d,
+            rayleigh_per_k: rayleigh_per_kelvin(t, d, nu, gas.prandtl()),
+            forced_nusselt: 0.0,
+        }
+    }
+
+    /// The Nusselt number at a film temperature and d(Nu·ΔT)/dΔT. With
+    /// Nu = 2 + 0.6 (c|ΔT|)^¼ the derivative is 2 + 0.75 (c|ΔT|)^¼; in the forced regime Nu does
+    /// not depend on ΔT.
+    fn nusselt_and_slope(&self, film_temperature_k: f64) -> (f64, f64) {
+        let quarter = (self.rayleigh_per_k * (film_temperature_k - self.fluid_temperature_k).abs())
+            .sqrt()
+            .sqrt();
+        let natural = 2.0 + 0.6 * quarter;
+        if natural >= self.forced_nusselt {
+            (natural, 2.0 + 0.75 * quarter)
+        } else {
+            (self.forced_nusselt, self.forced_nusselt)
+        }
+    }
+
+    /// h at a film temperature, W/(m²·K).
+    fn coefficient(&self, film_temperature_k: f64) -> f64 {
+        self.nusselt_and_slope(film_temperature_k).0 * self.k_over_d
+    }
 }
 
 /// External heat-transfer coefficient h_ca of eq 12, W/(m²·K): the larger of natural and forced
 /// convection, properties of the air at its temperature, length scale the diameter.
 pub fn air_convection_coefficient(air: &AirState, state: &CanopyState) -> f64 {
-    let t = air.temperature_k;
-    let d = 2.0 * state.radius_m;
-    let mu = sutherland_air_viscosity_pa_s(t);
-    let k = air_thermal_conductivity_w_per_m_k(t);
-    let pr = AIR_CP_J_PER_KG_K * mu / k;
-    let nu = mu / air.density_kg_m3;
-    let ra = rayleigh(t, state.film_temperature_k - t, d, nu, pr);
-    // Re on the diameter, the same as eq 14's 2ρ r v/μ.
-    let re = air.density_kg_m3 * state.airspeed_mps.abs() * d / mu;
-    natural_nusselt(ra).max(forced_nusselt(re, pr)) * k / d
+    Convection::air(air, state.radius_m, state.airspeed_mps).coefficient(state.film_temperature_k)
 }
 
 /// Internal heat-transfer coefficient h_cg of eq 13, W/(m²·K): natural convection of the gas
@@ -314,16 +379,117 @@ pub fn gas_convection_coefficient(
     pressure_pa: f64,
     state: &CanopyState,
 ) -> f64 {
-    let t = state.gas_temperature_k;
-    let d = 2.0 * state.radius_m;
-    let mu = gas.viscosity_pa_s(t);
-    let k = gas.thermal_conductivity_w_per_m_k(t);
-    let nu = mu / gas.density_kg_m3(pressure_pa, t);
-    let ra = rayleigh(t, state.film_temperature_k - t, d, nu, gas.prandtl());
-    natural_nusselt(ra) * k / d
+    Convection::gas(gas, pressure_pa, state.gas_temperature_k, state.radius_m)
+        .coefficient(state.film_temperature_k)
 }
 
-/// Heat flows on the film (eqs 7–13).
+/// The film's heat balance at one point with everything that does not depend on the film
+/// temperature T_f evaluated once: the absorbed radiation, the emission factor and both
+/// convections. [`FilmBalance::flows`] gives the flows of eq 4 at any T_f ([`heat_flows`] is
+/// `FilmBalance::new(..).flows(T_f)`), [`FilmBalance::flows_and_slopes`] also their derivatives.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FilmBalance {
+    /// 4πr², m².
+    area_m2: f64,
+    /// Q̇_s + Q̇_a + Q̇_e + sky infrared: absorbed whatever T_f is, W.
+    solar_w: f64,
+    albedo_w: f64,
+    ground_ir_w: f64,
+    sky_ir_w: f64,
+    /// 4πr² σ α_IR[2 − α_IR(1 + r_eff)] of eq 11, W/K⁴.
+    emission_w_per_k4: f64,
+    air: Convection,
+    gas: Convection,
+}
+
+impl FilmBalance {
+    /// The balance of a canopy of radius `state.radius_m` moving at `state.airspeed_mps`
+    /// through `air`, with gas at `state.gas_temperature_k` (`state.film_temperature_k` is not
+    /// used).
+    pub fn new(
+        film: &FilmProperties,
+        gas: &GasProperties,
+        air: &AirState,
+        rad: &Radiation,
+        state: &CanopyState,
+    ) -> FilmBalance {
+        let r = state.radius_m;
+        let area = 4.0 * PI * r * r; // whole canopy, m²
+        let a_down = area * rad.earth_view_fraction; // eq 8, m²
+        let a_up = area - a_down;
+        let solar_fraction = film.solar_absorbed_fraction(); // α[1 + τ(1 + r_eff)]
+        let ir_fraction = film.ir_absorbed_fraction(); // α_IR[1 + τ_IR(1 + r_eff)]
+        FilmBalance {
+            area_m2: area,
+            // eq 7: α π r² τ_atm I_s [1 + τ(1 + r_eff)]
+            solar_w: PI * r * r * rad.direct_solar_w_m2 * solar_fraction,
+            // eq 10: a α A_down I_s sin θ τ_atm [1 + τ(1 + r_eff)]
+            albedo_w: a_down * rad.reflected_solar_w_m2 * solar_fraction,
+            // eq 9: α_IR A_down I_gr τ_atm,IR [1 + τ_IR(1 + r_eff)]
+            ground_ir_w: a_down * rad.ground_ir_w_m2 * ir_fraction,
+            // Farley's sky term on the rest of the sphere.
+            sky_ir_w: a_up * rad.sky_ir_w_m2 * ir_fraction,
+            // eq 11: 4π r² σ α_IR [2 − α_IR(1 + r_eff)], times T_f⁴ in `flows`
+            emission_w_per_k4: area * STEFAN_BOLTZMANN * film.ir_emission_factor(),
+            air: Convection::air(air, r, state.airspeed_mps),
+            gas: Convection::gas(gas, air.pressure_pa, state.gas_temperature_k, r),
+        }
+    }
+
+    /// The heat flows on the film at a film temperature (eqs 7–13), W.
+    pub fn flows(&self, film_temperature_k: f64) -> HeatFlows {
+        self.flows_and_slopes(film_temperature_k).0
+    }
+
+    /// The heat flows at a film temperature (W) and their derivatives (see [`ThermalSlopes`]).
+    /// With Nu = 2 + 0.6 (c|ΔT|)^¼, d(Nu·ΔT)/dΔT = 2 + 0.75 (c|ΔT|)^¼; a forced Nu does not
+    /// depend on ΔT.
+    pub fn flows_and_slopes(&self, film_temperature_k: f64) -> (HeatFlows, ThermalSlopes) {
+        let t_f = film_temperature_k;
+        let (nu_air, slope_air) = self.air.nusselt_and_slope(t_f);
+        let (nu_gas, slope_gas) = self.gas.nusselt_and_slope(t_f);
+        let t3 = t_f * t_f * t_f;
+        let flows = HeatFlows {
+            solar_w: self.solar_w,
+            albedo_w: self.albedo_w,
+            ground_ir_w: self.ground_ir_w,
+            sky_ir_w: self.sky_ir_w,
+            // eq 11: 4π r² σ α_IR T_f⁴ [2 − α_IR(1 + r_eff)]
+            emitted_ir_w: self.emission_w_per_k4 * t3 * t_f,
+            // eq 12: 4π r² h_ca (T∞ − T_f)
+            convection_from_air_w: self.area_m2
+                * nu_air
+                * self.air.k_over_d
+                * (self.air.fluid_temperature_k - t_f),
+            // eq 13: 4π r² h_cg (T_f − T_g)
+            convection_to_gas_w: self.area_m2
+                * nu_gas
+                * self.gas.k_over_d
+                * (t_f - self.gas.fluid_temperature_k),
+        };
+        let gas_conductance = self.area_m2 * self.gas.k_over_d * slope_gas;
+        let slopes = ThermalSlopes {
+            net_to_film_per_film_w_per_k: -4.0 * self.emission_w_per_k4 * t3
+                - self.area_m2 * self.air.k_over_d * slope_air
+                - gas_conductance,
+            to_gas_per_gas_w_per_k: -gas_conductance,
+        };
+        (flows, slopes)
+    }
+}
+
+/// Derivatives of the heat flows, for the integrator's exact treatment of the stiff thermal modes
+/// (the gas properties are held at their values: only the temperature differences and the
+/// Rayleigh numbers move).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ThermalSlopes {
+    /// ∂(numerator of eq 4)/∂T_f, W/K (< 0).
+    pub net_to_film_per_film_w_per_k: f64,
+    /// ∂Q̇_cg/∂T_g (eq 13), W/K (< 0).
+    pub to_gas_per_gas_w_per_k: f64,
+}
+
+/// Heat flows on the film (eqs 7–13) at the state's film temperature, W.
 pub fn heat_flows(
     film: &FilmProperties,
     gas: &GasProperties,
@@ -331,33 +497,42 @@ pub fn heat_flows(
     rad: &Radiation,
     state: &CanopyState,
 ) -> HeatFlows {
-    let r = state.radius_m;
-    let area = 4.0 * PI * r * r; // whole canopy, m²
-    let a_down = area * rad.earth_view_fraction; // eq 8, m²
-    let a_up = area - a_down;
-    let solar_fraction = film.solar_absorbed_fraction(); // α[1 + τ(1 + r_eff)]
-    let ir_fraction = film.ir_absorbed_fraction(); // α_IR[1 + τ_IR(1 + r_eff)]
-    let t_f = state.film_temperature_k;
-    HeatFlows {
-        // eq 7: α π r² τ_atm I_s [1 + τ(1 + r_eff)]
-        solar_w: PI * r * r * rad.direct_solar_w_m2 * solar_fraction,
-        // eq 10: a α A_down I_s sin θ τ_atm [1 + τ(1 + r_eff)]
-        albedo_w: a_down * rad.reflected_solar_w_m2 * solar_fraction,
-        // eq 9: α_IR A_down I_gr τ_atm,IR [1 + τ_IR(1 + r_eff)]
-        ground_ir_w: a_down * rad.ground_ir_w_m2 * ir_fraction,
-        // Farley's sky term on the rest of the sphere.
-        sky_ir_w: a_up * rad.sky_ir_w_m2 * ir_fraction,
-        // eq 11: 4π r² σ α_IR T_f⁴ [2 − α_IR(1 + r_eff)]
-        emitted_ir_w: area * STEFAN_BOLTZMANN * t_f.powi(4) * film.ir_emission_factor(),
-        // eq 12: 4π r² h_ca (T∞ − T_f)
-        convection_from_air_w: area
-            * air_convection_coefficient(air, state)
-            * (air.temperature_k - t_f),
-        // eq 13: 4π r² h_cg (T_f − T_g)
-        convection_to_gas_w: area
-            * gas_convection_coefficient(gas, air.pressure_pa, state)
-            * (t_f - state.gas_temperature_k),
-    }
+    FilmBalance::new(film, gas, air, rad, state).flows(state.film_temperature_k)
+}
+
+/// λ = −∂(dT_f/dt)/∂T_f, 1/s: the rate at which the film relaxes towards its heat balance (eq 4
+/// differentiated; 1/λ is the film's thermal time constant, ≈ 2.7 s high up for a k1500). Always
+/// > 0: emission and both convections grow with T_f.
+pub fn film_relaxation_rate_per_s(
+    slopes: &ThermalSlopes,
+    film: &FilmProperties,
+    film_mass_kg: f64,
+) -> f64 {
+    positive_or_zero(
+        -slopes.net_to_film_per_film_w_per_k / (film.specific_heat_j_per_kg_k * film_mass_kg),
+    )
+}
+
+/// λ_g ≈ −∂(dT_g/dt)/∂T_g, 1/s, from [`gas_temperature_rate_k_per_s`]:
+/// −(∂Q̇_cg/∂T_g)/(c_p m_g) − ((γ − 1)/γ)(dp/dt)/p, with the gas properties and the ascent rate
+/// held (the integrator only needs the stiff part; whatever λ leaves out it integrates as the
+/// rest of the rate). Largest for small balloons: 0.09/s for a k50 (tests/physics.rs).
+pub fn gas_relaxation_rate_per_s(
+    slopes: &ThermalSlopes,
+    gas: &GasProperties,
+    gas_mass_kg: f64,
+    air: &AirState,
+    vertical_speed_mps: f64,
+) -> f64 {
+    let dp_dt = -air.density_kg_m3 * G0 * vertical_speed_mps; // Pa/s
+    positive_or_zero(
+        -slopes.to_gas_per_gas_w_per_k / (gas.cp_j_per_kg_k() * gas_mass_kg)
+            - (gas.gamma - 1.0) / gas.gamma * dp_dt / air.pressure_pa,
+    )
+}
+
+fn positive_or_zero(x: f64) -> f64 {
+    if x.is_finite() && x > 0.0 { x } else { 0.0 }
 }
 
 /// dT_f/dt, K/s (eq 4): the net heat on the film over c_c m_c.
