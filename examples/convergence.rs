@@ -2,7 +2,7 @@
 //!
 //! Flies the starter plan `templates/flight.toml` (physical profile, thermal model on, built-in
 //! weather) nominally — no uncertainty — at a daytime (14:00Z) and a night (04:00Z) launch for
-//! dt = 16, 8, 4, 2, 1, 0.5 s, and prints landing, burst altitude, flight time and the landing
+//! dt = 120, 60, 40, 20, 10, 5, 2.5, 1.25 s, and prints landing, burst altitude, flight time and the landing
 //! shift against the next-smaller step (great-circle distance, Haversine, m).
 //!
 //! Run: `cargo run --release --example convergence [-- [--plan FILE] DT...]` (another plan,
@@ -67,7 +67,7 @@ fn main() -> habrisk::Result<()> {
     // Steps from the command line (largest first), else the study's.
     let mut steps: Vec<f64> = args.iter().filter_map(|a| a.parse().ok()).collect();
     if steps.is_empty() {
-        steps = vec![16.0, 8.0, 4.0, 2.0, 1.0, 0.5];
+        steps = vec![120.0, 60.0, 40.0, 20.0, 10.0, 5.0, 2.5, 1.25];
     }
     for (label, time) in [
         ("day", "2026-05-02T14:00:00Z"),

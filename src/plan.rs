@@ -183,8 +183,8 @@ pub struct FlightPlan {
 pub const DEFAULT_TIME_STEP_S: f64 = 20.0;
 /// Largest RK4 step accepted for the physical profile with the thermal model on, s: the largest
 /// step at which the convergence study found the landing moving less than 50 m when the step
-/// halves for every plan it flew (33 m for a 50 g balloon at night); at 120 s that landing moves
-/// 0.7 km, so longer steps are refused rather than risk a wrong flight.
+/// halves for every flight it made (45 m at worst: the 50 g balloon at night); at 120 s that
+/// landing moves 0.7 km, so longer steps are refused rather than risk a wrong flight.
 pub const MAX_THERMAL_TIME_STEP_S: f64 = 60.0;
 /// Default limit on a member's flight time, s (6 h; a latex flight lasts 2–4 h).
 pub const DEFAULT_MAX_DURATION_S: f64 = 6.0 * 3600.0;
