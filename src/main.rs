@@ -138,6 +138,29 @@ fn main() -> ExitCode {
             *last = Some(info.to_string());
         }
     }));
+    // Ctrl-C, or the SIGTERM a batch scheduler sends at its time limit: remove the unfinished
+    // output folders (nothing half-written is left) and exit 130 as shells expect after SIGINT.
+    // If the handler cannot be installed the run goes on: an interrupt then leaves only a hidden
+    // temporary folder, never a partial output folder.
+    let _ = ctrlc::set_handler(|| {
+        let removed = habrisk::report::output::remove_unfinished();
+        eprintln!(
+            "habrisk: interrupted: nothing written{}",
+            if removed.is_empty() {
+                String::new()
+            } else {
+                format!(
+                    " (removed the unfinished {})",
+                    removed
+                        .iter()
+                        .map(|p| p.display().to_string())
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                )
+            }
+        );
+        std::process::exit(130);
+    });
     let code = match std::panic::catch_unwind(|| run(cli)) {
         Ok(Ok(code)) => code,
         Ok(Err(e)) => {

@@ -1291,3 +1291,61 @@ fn a_killed_run_leaves_no_output_folder() {
         "a killed run left an output folder"
     );
 }
+
+/// Ctrl-C (SIGINT) and a batch scheduler's SIGTERM: the run removes its unfinished temporary
+/// folder, writes no output folder and exits 130. (`kill` from the test: no unsafe code.)
+#[cfg(unix)]
+#[test]
+fn an_interrupted_run_removes_its_unfinished_folder() {
+    for signal in ["-INT", "-TERM"] {
+        let s = Scratch::new();
+        let plan = s.write("plan.toml", standard_plan());
+        let zones = s.s("zones.geojson");
+        let out = s.out();
+        let child = Command::new(env!("CARGO_BIN_EXE_habrisk"))
+            .args([
+                "assess",
+                &plan,
+                "--zones",
+                &zones,
+                "--members",
+                "5000000",
+                "--out",
+                &out,
+            ])
+            .current_dir(s.dir.path())
+            .env("RAYON_NUM_THREADS", "1")
+            .stdout(std::process::Stdio::null())
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .unwrap();
+        let started = std::time::Instant::now();
+        let temp_exists = || {
+            std::fs::read_dir(s.dir.path())
+                .unwrap()
+                .filter_map(|e| e.ok())
+                .any(|e| e.file_name().to_string_lossy().contains("habrisk-tmp"))
+        };
+        while !temp_exists() && started.elapsed().as_secs() < 60 {
+            std::thread::sleep(std::time::Duration::from_millis(20));
+        }
+        assert!(temp_exists(), "the run never started writing");
+        let sent = Command::new("kill")
+            .args([signal, &child.id().to_string()])
+            .status()
+            .unwrap();
+        assert!(sent.success());
+        let done = child.wait_with_output().unwrap();
+        let stderr = String::from_utf8_lossy(&done.stderr);
+        assert_eq!(done.status.code(), Some(130), "{signal}: {stderr}");
+        assert!(stderr.contains("interrupted"), "{signal}: {stderr}");
+        assert!(
+            !temp_exists(),
+            "{signal}: the temporary folder is still there"
+        );
+        assert!(
+            !s.path("out").exists(),
+            "{signal}: an output folder was written"
+        );
+    }
+}

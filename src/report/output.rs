@@ -1,7 +1,10 @@
 //! Atomic output folders: every file of a run goes into a hidden temporary sibling of the output
 //! folder, which is renamed into place only when the run has written everything
 //! ([`OutputDir::commit`]). A failed or interrupted run leaves the previous result (or nothing)
-//! in place, never a half-written folder.
+//! in place, never a half-written folder. The temporary folders in progress are also registered,
+//! so that an interrupt (Ctrl-C, or the SIGTERM a batch scheduler sends at its time limit) can
+//! remove them before the process exits ([`remove_unfinished`], called by `main`'s handler); only
+//! a SIGKILL or a power cut leaves a hidden `.NAME.habrisk-tmp-PID-N` folder behind.
 
 use std::path::{Path, PathBuf};
 
@@ -9,6 +12,35 @@ use crate::Error;
 
 /// Distinguishes output folders started by one process (with the process id, a unique name).
 static SEQUENCE: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+
+/// The temporary folders of this process not yet committed or dropped.
+static UNFINISHED: std::sync::Mutex<Vec<PathBuf>> = std::sync::Mutex::new(Vec::new());
+
+fn register(temp: &Path) {
+    if let Ok(mut list) = UNFINISHED.lock() {
+        list.push(temp.to_path_buf());
+    }
+}
+
+fn unregister(temp: &Path) {
+    if let Ok(mut list) = UNFINISHED.lock() {
+        list.retain(|p| p != temp);
+    }
+}
+
+/// Remove every temporary output folder this process has not finished, and return them: for an
+/// interrupt handler about to exit (the run's threads may still be writing; whatever they write
+/// after this fails, and the process ends). Nothing committed is touched.
+pub fn remove_unfinished() -> Vec<PathBuf> {
+    let list = match UNFINISHED.lock() {
+        Ok(mut list) => std::mem::take(&mut *list),
+        Err(_) => return Vec::new(),
+    };
+    for temp in &list {
+        let _ = std::fs::remove_dir_all(temp);
+    }
+    list
+}
 
 /// An output folder being written.
 #[derive(Debug)]
@@ -46,6 +78,7 @@ impl OutputDir {
             std::fs::remove_dir_all(&temp).map_err(|e| Error::io(temp.display(), e))?;
         }
         std::fs::create_dir(&temp).map_err(|e| Error::io(temp.display(), e))?;
+        register(&temp);
         Ok(OutputDir {
             target: target.to_path_buf(),
             temp,
@@ -112,6 +145,7 @@ impl OutputDir {
                 return Err(Error::io(self.target.display(), e));
             }
             self.committed = true;
+            unregister(&self.temp);
             let removed = if old.is_dir() {
                 std::fs::remove_dir_all(&old)
             } else {
@@ -122,6 +156,7 @@ impl OutputDir {
             std::fs::rename(&self.temp, &self.target)
                 .map_err(|e| Error::io(self.target.display(), e))?;
             self.committed = true;
+            unregister(&self.temp);
         }
         Ok(self.target.clone())
     }
@@ -131,6 +166,7 @@ impl Drop for OutputDir {
     fn drop(&mut self) {
         if !self.committed {
             let _ = std::fs::remove_dir_all(&self.temp);
+            unregister(&self.temp);
         }
     }
 }
