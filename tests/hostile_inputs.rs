@@ -1249,10 +1249,34 @@ fn deeply_nested_json_and_toml_are_refused() {
 #[test]
 fn a_killed_run_leaves_no_output_folder() {
     let s = Scratch::new();
+    let mut child = start_long_run(&s, std::process::Stdio::null());
+    assert!(
+        child.try_wait().unwrap().is_none(),
+        "the run ended before it was killed"
+    );
+    child.kill().unwrap();
+    child.wait().unwrap();
+    assert!(
+        !s.path("out").exists(),
+        "a killed run left an output folder"
+    );
+}
+
+/// Whether a run's hidden temporary output folder exists in the scratch folder.
+fn temp_folder_exists(s: &Scratch) -> bool {
+    std::fs::read_dir(s.dir.path())
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .any(|e| e.file_name().to_string_lossy().contains("habrisk-tmp"))
+}
+
+/// Start a 5-million-member assessment on one thread and return once it has started writing
+/// (its temporary folder exists).
+fn start_long_run(s: &Scratch, stderr: std::process::Stdio) -> std::process::Child {
     let plan = s.write("plan.toml", standard_plan());
     let zones = s.s("zones.geojson");
     let out = s.out();
-    let mut child = Command::new(env!("CARGO_BIN_EXE_habrisk"))
+    let child = Command::new(env!("CARGO_BIN_EXE_habrisk"))
         .args([
             "assess",
             &plan,
@@ -1266,30 +1290,15 @@ fn a_killed_run_leaves_no_output_folder() {
         .current_dir(s.dir.path())
         .env("RAYON_NUM_THREADS", "1")
         .stdout(std::process::Stdio::null())
-        .stderr(std::process::Stdio::null())
+        .stderr(stderr)
         .spawn()
         .unwrap();
-    // Wait until the run has started writing (its temporary folder exists), then kill it.
     let started = std::time::Instant::now();
-    let temp_exists = || {
-        std::fs::read_dir(s.dir.path())
-            .unwrap()
-            .filter_map(|e| e.ok())
-            .any(|e| e.file_name().to_string_lossy().contains("habrisk-tmp"))
-    };
-    while !temp_exists() && started.elapsed().as_secs() < 60 {
+    while !temp_folder_exists(s) && started.elapsed().as_secs() < 60 {
         std::thread::sleep(std::time::Duration::from_millis(20));
     }
-    assert!(
-        child.try_wait().unwrap().is_none(),
-        "the run ended before it was killed"
-    );
-    child.kill().unwrap();
-    child.wait().unwrap();
-    assert!(
-        !s.path("out").exists(),
-        "a killed run left an output folder"
-    );
+    assert!(temp_folder_exists(s), "the run never started writing");
+    child
 }
 
 /// Ctrl-C (SIGINT) and a batch scheduler's SIGTERM: the run removes its unfinished temporary
@@ -1299,37 +1308,7 @@ fn a_killed_run_leaves_no_output_folder() {
 fn an_interrupted_run_removes_its_unfinished_folder() {
     for signal in ["-INT", "-TERM"] {
         let s = Scratch::new();
-        let plan = s.write("plan.toml", standard_plan());
-        let zones = s.s("zones.geojson");
-        let out = s.out();
-        let child = Command::new(env!("CARGO_BIN_EXE_habrisk"))
-            .args([
-                "assess",
-                &plan,
-                "--zones",
-                &zones,
-                "--members",
-                "5000000",
-                "--out",
-                &out,
-            ])
-            .current_dir(s.dir.path())
-            .env("RAYON_NUM_THREADS", "1")
-            .stdout(std::process::Stdio::null())
-            .stderr(std::process::Stdio::piped())
-            .spawn()
-            .unwrap();
-        let started = std::time::Instant::now();
-        let temp_exists = || {
-            std::fs::read_dir(s.dir.path())
-                .unwrap()
-                .filter_map(|e| e.ok())
-                .any(|e| e.file_name().to_string_lossy().contains("habrisk-tmp"))
-        };
-        while !temp_exists() && started.elapsed().as_secs() < 60 {
-            std::thread::sleep(std::time::Duration::from_millis(20));
-        }
-        assert!(temp_exists(), "the run never started writing");
+        let child = start_long_run(&s, std::process::Stdio::piped());
         let sent = Command::new("kill")
             .args([signal, &child.id().to_string()])
             .status()
@@ -1340,7 +1319,7 @@ fn an_interrupted_run_removes_its_unfinished_folder() {
         assert_eq!(done.status.code(), Some(130), "{signal}: {stderr}");
         assert!(stderr.contains("interrupted"), "{signal}: {stderr}");
         assert!(
-            !temp_exists(),
+            !temp_folder_exists(&s),
             "{signal}: the temporary folder is still there"
         );
         assert!(
