@@ -46,8 +46,32 @@ pub fn column_normals(seed: u64, member: u64, i: i64, j: i64) -> (f64, f64) {
     (r * phi.cos(), r * phi.sin())
 }
 
-/// A cell's south-west column index and its four corners' (a, b) = (s cos θ, s sin θ).
-type CellCorners = (i64, i64, [(f64, f64); 4]);
+/// ⌊x⌋ as an integer without a call to `floor` (a libm call on the baseline x86-64 target):
+/// truncate, then step down for negative non-integers. NaN gives 0, as `x.floor() as i64` does.
+fn floor_i64(x: f64) -> i64 {
+    let t = x as i64;
+    if (t as f64) > x {
+        t.saturating_sub(1)
+    } else {
+        t
+    }
+}
+
+/// The last cell visited: its south-west column index and the bilinear coefficients of a and b
+/// on it, f(fx, fy) = c₀ + fx c₁ + fy (c₂ + fx c₃) from the corners' (a, b) = (s cos θ, s sin θ).
+#[derive(Clone, Copy)]
+struct CellCache {
+    valid: bool,
+    i0: i64,
+    j0: i64,
+    a: [f64; 4],
+    b: [f64; 4],
+}
+
+/// Bilinear coefficients from the corner values south-west, south-east, north-west, north-east.
+fn bilinear_coefficients(sw: f64, se: f64, nw: f64, ne: f64) -> [f64; 4] {
+    [sw, se - sw, nw - sw, ne - nw - se + sw]
+}
 
 /// The wind error field of one member.
 pub struct WindErrorField {
@@ -56,11 +80,14 @@ pub struct WindErrorField {
     grid: ColumnGrid,
     /// Number of columns around a parallel, to wrap column indices at the antimeridian.
     columns_around: i64,
+    /// 1/dlon and 1/dlat, per degree: multiplications instead of two divisions per evaluation.
+    columns_per_deg_lon: f64,
+    rows_per_deg_lat: f64,
     sd_direction_rad: f64,
     sd_speed: f64,
     /// The last cell's corner values (i₀, j₀, [(a, b); 4]): a balloon stays in one cell for many
     /// steps, so the hashes and the trigonometry are computed once per cell.
-    cache: Cell<Option<CellCorners>>,
+    cache: Cell<CellCache>,
 }
 
 impl WindErrorField {
@@ -77,9 +104,17 @@ impl WindErrorField {
             member,
             grid,
             columns_around: if around >= 1.0 { around as i64 } else { 1 },
+            columns_per_deg_lon: 1.0 / grid.dlon_deg,
+            rows_per_deg_lat: 1.0 / grid.dlat_deg,
             sd_direction_rad: sd_direction_deg.to_radians(),
             sd_speed,
-            cache: Cell::new(None),
+            cache: Cell::new(CellCache {
+                valid: false,
+                i0: 0,
+                j0: 0,
+                a: [0.0; 4],
+                b: [0.0; 4],
+            }),
         }
     }
 
@@ -103,42 +138,41 @@ impl WindErrorField {
     }
 
     /// The interpolated rotation–scaling (a, b) at a point.
+    #[inline]
     fn factor(&self, lat_deg: f64, lon_deg: f64) -> (f64, f64) {
-        let x = (lon_deg - self.grid.lon0_deg) / self.grid.dlon_deg;
-        let y = (lat_deg - self.grid.lat0_deg) / self.grid.dlat_deg;
-        let (i0, j0) = (y.floor() as i64, x.floor() as i64);
+        let x = (lon_deg - self.grid.lon0_deg) * self.columns_per_deg_lon;
+        let y = (lat_deg - self.grid.lat0_deg) * self.rows_per_deg_lat;
+        let (i0, j0) = (floor_i64(y), floor_i64(x));
         let (fy, fx) = (y - i0 as f64, x - j0 as f64);
-        let corners = match self.cache.get() {
-            Some((ci, cj, c)) if ci == i0 && cj == j0 => c,
-            _ => {
-                let c = [
-                    self.column_factor(i0, j0),
-                    self.column_factor(i0, j0 + 1),
-                    self.column_factor(i0 + 1, j0),
-                    self.column_factor(i0 + 1, j0 + 1),
-                ];
-                self.cache.set(Some((i0, j0, c)));
-                c
-            }
-        };
-        let bilinear = |f: fn(&(f64, f64)) -> f64| {
-            let south = f(&corners[0]) * (1.0 - fx) + f(&corners[1]) * fx;
-            let north = f(&corners[2]) * (1.0 - fx) + f(&corners[3]) * fx;
-            south * (1.0 - fy) + north * fy
-        };
-        (bilinear(|c| c.0), bilinear(|c| c.1))
+        let mut cell = self.cache.get();
+        if !(cell.valid && cell.i0 == i0 && cell.j0 == j0) {
+            let [sw, se, nw, ne] = [
+                self.column_factor(i0, j0),
+                self.column_factor(i0, j0 + 1),
+                self.column_factor(i0 + 1, j0),
+                self.column_factor(i0 + 1, j0 + 1),
+            ];
+            cell = CellCache {
+                valid: true,
+                i0,
+                j0,
+                a: bilinear_coefficients(sw.0, se.0, nw.0, ne.0),
+                b: bilinear_coefficients(sw.1, se.1, nw.1, ne.1),
+            };
+            self.cache.set(cell);
+        }
+        let f = |c: &[f64; 4]| (c[0] + fx * c[1]) + fy * (c[2] + fx * c[3]);
+        (f(&cell.a), f(&cell.b))
     }
 }
 
 impl WindPerturbation for WindErrorField {
     fn perturb(&self, lat_deg: f64, lon_deg: f64, east: f64, north: f64) -> (f64, f64) {
-        let (theta, s) = self.at(lat_deg, lon_deg);
-        let (sin, cos) = theta.sin_cos();
-        // Clockwise rotation by θ of the vector (east, north).
-        (
-            s * (east * cos + north * sin),
-            s * (north * cos - east * sin),
-        )
+        // Clockwise rotation by θ and scaling by s of the vector (east, north), applied as the
+        // interpolated (a, b) = (s cos θ, s sin θ) themselves: no atan2/hypot/sin_cos round trip
+        // (which had been 28 % of the standard profile's samples).
+        let (a, b) = self.factor(lat_deg, lon_deg);
+        (a * east + b * north, a * north - b * east)
     }
 }
 
@@ -201,6 +235,39 @@ mod tests {
         // Zero spread: identity.
         let id = WindErrorField::new(3, 1, ColumnGrid::HALF_DEGREE, 0.0, 0.0);
         assert_eq!(id.perturb(39.2, -77.3, 10.0, -3.0), (10.0, -3.0));
+    }
+
+    #[test]
+    fn floor_i64_is_the_floor() {
+        for x in [
+            -3.5,
+            -3.0,
+            -2.999_999,
+            -0.5,
+            -1e-300,
+            0.0,
+            1e-300,
+            0.5,
+            2.0,
+            2.999_999,
+            1e15 + 0.5,
+        ] {
+            assert_eq!(floor_i64(x), x.floor() as i64, "{x}");
+        }
+        assert_eq!(floor_i64(f64::NAN), 0);
+        assert_eq!(floor_i64(-1e300), i64::MIN);
+    }
+
+    #[test]
+    fn perturb_applies_the_interpolated_rotation_and_scaling() {
+        let f = WindErrorField::new(5, 4, ColumnGrid::HALF_DEGREE, 5.0, 0.05);
+        for (lat, lon) in [(39.2, -77.3), (39.49, -77.01), (-10.3, 179.9)] {
+            let (theta, s) = f.at(lat, lon);
+            let (u, v) = f.perturb(lat, lon, 7.0, -2.0);
+            let (sin, cos) = theta.sin_cos();
+            assert!((u - s * (7.0 * cos - 2.0 * sin)).abs() < 1e-12);
+            assert!((v - s * (-2.0 * cos - 7.0 * sin)).abs() < 1e-12);
+        }
     }
 
     #[test]

@@ -9,6 +9,9 @@
 //! Leaving the weather's coverage ends the flight at the last point inside, with status
 //! `left_coverage` (never clamped).
 
+use std::f64::consts::FRAC_PI_2;
+use std::sync::OnceLock;
+
 use super::{Conditions, FlightState, PathPoint, VerticalModel};
 use crate::atmosphere::R_EARTH;
 use crate::outcome::FlightStatus;
@@ -112,6 +115,51 @@ fn axpy(y: &Vector, h: f64, k: &Vector) -> Vector {
     out
 }
 
+/// 180/π.
+const DEGREES_PER_RADIAN: f64 = 180.0 / std::f64::consts::PI;
+
+/// Spacing of the anchors of [`cos_deg`], rad.
+const COS_ANCHOR_STEP_RAD: f64 = 1.0 / 64.0;
+
+/// (φₖ, cos φₖ, sin φₖ) at φₖ = k/64 − π/2, k = 0..=201: anchors over [−π/2, π/2].
+fn cos_anchors() -> &'static [(f64, f64, f64); 202] {
+    static ANCHORS: OnceLock<[(f64, f64, f64); 202]> = OnceLock::new();
+    ANCHORS.get_or_init(|| {
+        let mut out = [(0.0, 0.0, 0.0); 202];
+        for (k, a) in out.iter_mut().enumerate() {
+            let phi = k as f64 * COS_ANCHOR_STEP_RAD - FRAC_PI_2;
+            *a = (phi, phi.cos(), phi.sin());
+        }
+        out
+    })
+}
+
+/// cos of a latitude in degrees, |lat| ≤ 90, by the angle-addition formula from the nearest
+/// anchor φₖ: cos(φₖ + δ) = cos φₖ cos δ − sin φₖ sin δ with |δ| ≤ 1/128 rad and the Taylor
+/// series of cos δ to δ⁶ and of sin δ to δ⁷ (truncation errors ≤ δ⁸/8! ≈ 3e-22 and
+/// ≤ δ⁹/9! ≈ 3e-25, far below the rounding of the result). A libm `cos` call had been 12 % of
+/// the standard profile's time; this is a few multiplications on the evaluation's critical path.
+/// The test `cos_deg_matches_the_library_cosine` bounds the difference by 2e-16.
+fn cos_deg(lat_deg: f64) -> f64 {
+    let phi = lat_deg.to_radians();
+    // Nearest anchor: for a non-negative argument, truncation of x + 0.5 rounds to nearest.
+    let x = (phi + FRAC_PI_2) * (1.0 / COS_ANCHOR_STEP_RAD) + 0.5;
+    let anchor = if x >= 0.0 {
+        cos_anchors().get(x as usize)
+    } else {
+        None
+    };
+    let Some(&(phi_k, cos_k, sin_k)) = anchor else {
+        return phi.cos();
+    };
+    let d = phi - phi_k;
+    let d2 = d * d;
+    // cos δ − 1 and sin δ (Abramowitz & Stegun 4.3.65–66), in Horner form.
+    let cos_m1 = d2 * (-0.5 + d2 * (1.0 / 24.0 + d2 * (-1.0 / 720.0)));
+    let sin_d = d * (1.0 + d2 * (-1.0 / 6.0 + d2 * (1.0 / 120.0 + d2 * (-1.0 / 5040.0))));
+    cos_k + (cos_k * cos_m1 - sin_k * sin_d)
+}
+
 /// An evaluated point: the derivative and the conditions it was computed under.
 #[derive(Clone, Copy)]
 struct Eval {
@@ -125,6 +173,7 @@ struct Stepper<'a> {
 }
 
 impl Stepper<'_> {
+    #[inline(always)]
     fn conditions(&self, s: &FlightState) -> Result<Conditions, OutOfCoverage> {
         let time_unix_s = self.setup.launch_unix_s + s.t_s;
         if !(s.lat_deg.abs() <= 90.0 && s.alt_m.is_finite()) {
@@ -145,8 +194,14 @@ impl Stepper<'_> {
         })
     }
 
+    #[inline(always)]
     fn eval(&self, t_s: f64, y: &Vector) -> Result<Eval, OutOfCoverage> {
         let s = from_vector(t_s, y);
+        // The metric factors (degrees per metre north and east) depend on the state only:
+        // computed first, their divisions run while the weather is read instead of after it.
+        let r = R_EARTH + s.alt_m;
+        let deg_per_m_north = DEGREES_PER_RADIAN / r;
+        let deg_per_m_east = DEGREES_PER_RADIAN / (r * cos_deg(s.lat_deg).max(1e-9));
         let at = self.conditions(&s)?;
         let (u, v) = self.setup.wind.perturb(
             s.lat_deg,
@@ -155,13 +210,10 @@ impl Stepper<'_> {
             at.air.wind_north_mps,
         );
         let rates = self.model.rates(&s, &at);
-        let r = R_EARTH + s.alt_m;
-        let dlat = (v / r).to_degrees();
-        let dlon = (u / (r * s.lat_deg.to_radians().cos().max(1e-9))).to_degrees();
         Ok(Eval {
             dy: [
-                dlat,
-                dlon,
+                v * deg_per_m_north,
+                u * deg_per_m_east,
                 rates.vertical_speed_mps,
                 rates.gas_temperature_rate_k_per_s,
                 rates.film_temperature_rate_k_per_s,
@@ -372,4 +424,34 @@ pub fn fly(
         }),
         end,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn cos_deg_matches_the_library_cosine() {
+        let mut worst = 0.0f64;
+        // Every 1e-4° over the whole range, plus the anchors' neighbourhoods and the poles.
+        let mut lats: Vec<f64> = (0..=1_800_000).map(|i| -90.0 + 1e-4 * i as f64).collect();
+        for k in 0..202 {
+            let a = (k as f64 * COS_ANCHOR_STEP_RAD - FRAC_PI_2).to_degrees();
+            lats.extend([
+                a - 1e-9,
+                a,
+                a + 1e-9,
+                a + 0.5 * COS_ANCHOR_STEP_RAD.to_degrees(),
+            ]);
+        }
+        lats.extend([-90.0, 90.0, 0.0, 89.999_999, -89.999_999]);
+        for lat in lats.into_iter().filter(|l| l.abs() <= 90.0) {
+            let exact = lat.to_radians().cos();
+            worst = worst.max((cos_deg(lat) - exact).abs());
+        }
+        assert!(worst < 2e-16, "{worst:e}");
+        // Sign and value at known angles.
+        assert!((cos_deg(60.0) - 0.5).abs() < 3e-16);
+        assert!(cos_deg(90.0).abs() < 1e-16);
+    }
 }
