@@ -59,11 +59,13 @@ fn floor_i64(x: f64) -> i64 {
 
 /// The last cell visited: its south-west column index and the bilinear coefficients of a and b
 /// on it, f(fx, fy) = c₀ + fx c₁ + fy (c₂ + fx c₃) from the corners' (a, b) = (s cos θ, s sin θ).
+/// The cell's row and column indices are kept as floats (exact integers; NaN before the first
+/// cell, which matches nothing): the hot path tests y₀ ≤ y < y₀ + 1 and x₀ ≤ x < x₀ + 1, exactly
+/// ⌊y⌋ = y₀ and ⌊x⌋ = x₀, with no float–integer conversions.
 #[derive(Clone, Copy)]
 struct CellCache {
-    valid: bool,
-    i0: i64,
-    j0: i64,
+    y0: f64,
+    x0: f64,
     a: [f64; 4],
     b: [f64; 4],
 }
@@ -109,9 +111,8 @@ impl WindErrorField {
             sd_direction_rad: sd_direction_deg.to_radians(),
             sd_speed,
             cache: Cell::new(CellCache {
-                valid: false,
-                i0: 0,
-                j0: 0,
+                y0: f64::NAN,
+                x0: f64::NAN,
                 a: [0.0; 4],
                 b: [0.0; 4],
             }),
@@ -137,30 +138,37 @@ impl WindErrorField {
         (b.atan2(a), a.hypot(b))
     }
 
+    /// Compute and cache the coefficients of cell (i₀, j₀): once per cell a member visits, kept
+    /// out of line so that [`Self::factor`] stays small enough to inline.
+    #[cold]
+    #[inline(never)]
+    fn enter_cell(&self, i0: i64, j0: i64) -> CellCache {
+        let [sw, se, nw, ne] = [
+            self.column_factor(i0, j0),
+            self.column_factor(i0, j0 + 1),
+            self.column_factor(i0 + 1, j0),
+            self.column_factor(i0 + 1, j0 + 1),
+        ];
+        let cell = CellCache {
+            y0: i0 as f64,
+            x0: j0 as f64,
+            a: bilinear_coefficients(sw.0, se.0, nw.0, ne.0),
+            b: bilinear_coefficients(sw.1, se.1, nw.1, ne.1),
+        };
+        self.cache.set(cell);
+        cell
+    }
+
     /// The interpolated rotation–scaling (a, b) at a point.
     #[inline]
     fn factor(&self, lat_deg: f64, lon_deg: f64) -> (f64, f64) {
         let x = (lon_deg - self.grid.lon0_deg) * self.columns_per_deg_lon;
         let y = (lat_deg - self.grid.lat0_deg) * self.rows_per_deg_lat;
-        let (i0, j0) = (floor_i64(y), floor_i64(x));
-        let (fy, fx) = (y - i0 as f64, x - j0 as f64);
         let mut cell = self.cache.get();
-        if !(cell.valid && cell.i0 == i0 && cell.j0 == j0) {
-            let [sw, se, nw, ne] = [
-                self.column_factor(i0, j0),
-                self.column_factor(i0, j0 + 1),
-                self.column_factor(i0 + 1, j0),
-                self.column_factor(i0 + 1, j0 + 1),
-            ];
-            cell = CellCache {
-                valid: true,
-                i0,
-                j0,
-                a: bilinear_coefficients(sw.0, se.0, nw.0, ne.0),
-                b: bilinear_coefficients(sw.1, se.1, nw.1, ne.1),
-            };
-            self.cache.set(cell);
+        if !(y >= cell.y0 && y < cell.y0 + 1.0 && x >= cell.x0 && x < cell.x0 + 1.0) {
+            cell = self.enter_cell(floor_i64(y), floor_i64(x));
         }
+        let (fy, fx) = (y - cell.y0, x - cell.x0);
         let f = |c: &[f64; 4]| (c[0] + fx * c[1]) + fy * (c[2] + fx * c[3]);
         (f(&cell.a), f(&cell.b))
     }

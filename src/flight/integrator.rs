@@ -119,33 +119,36 @@ fn axpy(y: &Vector, h: f64, k: &Vector) -> Vector {
 const DEGREES_PER_RADIAN: f64 = 180.0 / std::f64::consts::PI;
 
 /// Spacing of the anchors of [`cos_deg`], rad.
-const COS_ANCHOR_STEP_RAD: f64 = 1.0 / 64.0;
+const COS_ANCHOR_STEP_RAD: f64 = 1.0 / 1024.0;
 
-/// (φₖ, cos φₖ, sin φₖ) at φₖ = k/64 − π/2, k = 0..=201: anchors over [−π/2, π/2].
-fn cos_anchors() -> &'static [(f64, f64, f64); 202] {
-    static ANCHORS: OnceLock<[(f64, f64, f64); 202]> = OnceLock::new();
+/// (φₖ, cos φₖ, sin φₖ) at φₖ = k/1024 − π/2, k = 0..=3217: anchors over [−π/2, π/2].
+fn cos_anchors() -> &'static [(f64, f64, f64)] {
+    static ANCHORS: OnceLock<Vec<(f64, f64, f64)>> = OnceLock::new();
     ANCHORS.get_or_init(|| {
-        let mut out = [(0.0, 0.0, 0.0); 202];
-        for (k, a) in out.iter_mut().enumerate() {
-            let phi = k as f64 * COS_ANCHOR_STEP_RAD - FRAC_PI_2;
-            *a = (phi, phi.cos(), phi.sin());
-        }
-        out
+        let n = (std::f64::consts::PI / COS_ANCHOR_STEP_RAD).ceil() as usize + 1;
+        (0..n)
+            .map(|k| {
+                let phi = k as f64 * COS_ANCHOR_STEP_RAD - FRAC_PI_2;
+                (phi, phi.cos(), phi.sin())
+            })
+            .collect()
     })
 }
 
 /// cos of a latitude in degrees, |lat| ≤ 90, by the angle-addition formula from the nearest
-/// anchor φₖ: cos(φₖ + δ) = cos φₖ cos δ − sin φₖ sin δ with |δ| ≤ 1/128 rad and the Taylor
-/// series of cos δ to δ⁶ and of sin δ to δ⁷ (truncation errors ≤ δ⁸/8! ≈ 3e-22 and
-/// ≤ δ⁹/9! ≈ 3e-25, far below the rounding of the result). A libm `cos` call had been 12 % of
-/// the standard profile's time; this is a few multiplications on the evaluation's critical path.
-/// The test `cos_deg_matches_the_library_cosine` bounds the difference by 2e-16.
+/// anchor φₖ: cos(φₖ + δ) = cos φₖ cos δ − sin φₖ sin δ with |δ| ≤ 1/2048 rad and the Taylor
+/// series (Abramowitz & Stegun 4.3.65–66) of cos δ − 1 to δ⁴ and of sin δ to δ⁵ (truncation
+/// errors ≤ δ⁶/6! ≈ 2e-23 and ≤ δ⁷/7! ≈ 1e-27, far below the rounding of the result). A libm
+/// `cos` call had been 12 % of the standard profile's time; this is a table read and a few
+/// multiplications on the evaluation's critical path. The test
+/// `cos_deg_matches_the_library_cosine` bounds the difference from `f64::cos` by 2e-16.
 fn cos_deg(lat_deg: f64) -> f64 {
     let phi = lat_deg.to_radians();
     // Nearest anchor: for a non-negative argument, truncation of x + 0.5 rounds to nearest.
     let x = (phi + FRAC_PI_2) * (1.0 / COS_ANCHOR_STEP_RAD) + 0.5;
-    let anchor = if x >= 0.0 {
-        cos_anchors().get(x as usize)
+    let anchors = cos_anchors();
+    let anchor = if x >= 0.0 && x < anchors.len() as f64 {
+        anchors.get(x as i32 as usize)
     } else {
         None
     };
@@ -154,9 +157,8 @@ fn cos_deg(lat_deg: f64) -> f64 {
     };
     let d = phi - phi_k;
     let d2 = d * d;
-    // cos δ − 1 and sin δ (Abramowitz & Stegun 4.3.65–66), in Horner form.
-    let cos_m1 = d2 * (-0.5 + d2 * (1.0 / 24.0 + d2 * (-1.0 / 720.0)));
-    let sin_d = d * (1.0 + d2 * (-1.0 / 6.0 + d2 * (1.0 / 120.0 + d2 * (-1.0 / 5040.0))));
+    let cos_m1 = d2 * (-0.5 + d2 * (1.0 / 24.0));
+    let sin_d = d + d * d2 * (-1.0 / 6.0 + d2 * (1.0 / 120.0));
     cos_k + (cos_k * cos_m1 - sin_k * sin_d)
 }
 
@@ -435,7 +437,7 @@ mod tests {
         let mut worst = 0.0f64;
         // Every 1e-4° over the whole range, plus the anchors' neighbourhoods and the poles.
         let mut lats: Vec<f64> = (0..=1_800_000).map(|i| -90.0 + 1e-4 * i as f64).collect();
-        for k in 0..202 {
+        for k in 0..cos_anchors().len() {
             let a = (k as f64 * COS_ANCHOR_STEP_RAD - FRAC_PI_2).to_degrees();
             lats.extend([
                 a - 1e-9,

@@ -11,33 +11,36 @@
 //!
 //! The ground is flat at a given terrain height (the launch altitude of the plan, or 0 m).
 //!
-//! Evaluation: the profile is tabulated once, on a uniform grid in *geopotential* height
-//! H = −2 000 … 84 000 m′ every [`TABLE_STEP_M`] = 50 m′ whose nodes include every USSA 1976
-//! layer base (all multiples of 1 000 m′) and sea level (the kink of v), so that each cell lies
-//! inside one layer and one branch of v. Inside a cell:
-//! - temperature is linear in H (USSA 1976 eq 23: constant lapse rate per layer), interpolated
-//!   linearly between the exact node values: exact to rounding;
-//! - pressure and both wind components are cubic Hermite interpolants of the exact node values
-//!   and exact node derivatives (dp/dH = −p g₀/(R T), USSA 1976 eq 33; du/dH, dv/dH by the chain
-//!   rule with dz/dH = r₀²/(r₀ − H)²). The Hermite error bound is h⁴/384 · max|f⁗| (de Boor, *A
-//!   Practical Guide to Splines*, ch. II): for pressure (scale height ≥ 6.3 km) that is
-//!   (50/6 300)⁴/384 ≈ 1e-11 relative; for the jet, |u⁗| ≤ 31·12/4 500⁴ m⁻⁴·(m/s) gives
-//!   ≈ 1.5e-8 m/s;
-//! - density likewise (a cubic Hermite interpolant with dρ/dH = ρ(−g₀/(R T) − T′/T), from
-//!   ρ = p/(R T)), which keeps a division off the evaluation's critical path.
+//! Evaluation: the profile is tabulated once, on a uniform grid in geometric height
+//! z = −1 000 … 85 000 m every [`TABLE_STEP_M`] = 50 m (a grid in z, not in geopotential height,
+//! so that a lookup needs no division). Each quantity is continuous but has kinks: temperature at
+//! the USSA 1976 layer bases (Table 4: geopotential 11, 20, 32, 47, 51 and 71 km′) and v at sea
+//! level (a node). A cell holding a layer base is split there into two pieces, so that every
+//! piece lies inside one layer and one branch of v, where the quantities are smooth. On each
+//! piece temperature, pressure, density and both wind components are cubic Hermite interpolants
+//! of the exact values and exact one-sided derivatives at the piece's ends:
+//! - dT/dz = L · dH/dz with the layer's lapse rate L (USSA 1976 eq 23) and
+//!   dH/dz = (r₀/(r₀ + z))² (from eq 18);
+//! - dp/dz = −p g₀/(R T) · dH/dz (hydrostatic equation, USSA 1976 eq 33);
+//! - dρ/dz = ρ (−g₀/(R T) − L/T) · dH/dz (from ρ = p/(R T), eq 42);
+//! - du/dz, dv/dz of the formulas above.
 //!
-//! The test `the_table_matches_the_exact_profile` samples the whole range against the exact
-//! formulas and holds the documented tolerance [`TABLE_TOLERANCE`] (pressure and density 1e-9
-//! relative, temperature 1e-9 K, wind 1e-7 m/s). Outside the table (above 84 000 m′ ≈ 85.1 km)
-//! the exact formulas are used. This replaced a `powf` and two `exp` per evaluation, which had
-//! been about a third of the standard-profile ensemble's time.
+//! The Hermite error is at most h⁴/384 · max|f⁗| on a piece of length h (de Boor, *A Practical
+//! Guide to Splines*, ch. II): for pressure and density (scale height ≥ 6.3 km) ≈
+//! (50/6 300)⁴/384 ≈ 1e-11 relative; for temperature L·H⁗ ≈ 0.0065 · 24/r₀³ K/m⁴ puts it below
+//! rounding; for the jet |u⁗| ≤ 31·12/4 500⁴ (m/s)/m⁴ gives ≈ 1.5e-8 m/s. The test
+//! `the_table_matches_the_exact_profile` samples the whole range, and both sides of every kink,
+//! against the exact formulas and holds [`TABLE_TOLERANCE`] (pressure and density 1e-9 relative,
+//! temperature 1e-9 K, wind 1e-7 m/s). Above the table (85–86 km) the exact formulas answer.
+//! The table replaced a `powf` and two `exp` per evaluation, about a third of the
+//! standard-profile ensemble's time.
 
 use std::sync::OnceLock;
 
 use super::{AirState, ColumnGrid, Coverage, OutOfCoverage, SurfaceState, Weather, WeatherInfo};
 use crate::atmosphere::{
     G0, R_AIR, R0_GEOPOTENTIAL, geometric_from_geopotential, geopotential_from_geometric,
-    standard_at, standard_at_geopotential,
+    standard_at,
 };
 
 /// Highest altitude the built-in profile answers for, m (the standard's 86 km).
@@ -82,13 +85,15 @@ fn midlatitude_exact(alt_m: f64) -> AirState {
     }
 }
 
-/// Spacing of the profile table in geopotential height, m′ (divides 1 000 m′, so that every
-/// USSA 1976 layer base and sea level are nodes).
+/// Spacing of the profile table in geometric height, m.
 pub const TABLE_STEP_M: f64 = 50.0;
-/// Lowest node of the table, m′ (below the −1 000 m the profile answers for).
-const TABLE_BOTTOM_M: f64 = -2_000.0;
-/// Highest node of the table, m′ (below the 84 852 m′ top of the 1976 layers).
-const TABLE_TOP_M: f64 = 84_000.0;
+/// Lowest node of the table, m (the bottom of what the profile answers for).
+const TABLE_BOTTOM_M: f64 = -1_000.0;
+/// Highest node of the table, m (below the 86 km top of the 1976 layers, where the isothermal
+/// extension would be a kink).
+const TABLE_TOP_M: f64 = 85_000.0;
+/// Geopotential heights of the USSA 1976 layer bases above sea level, m′ (Table 4).
+const LAYER_BASES_M: [f64; 6] = [11_000.0, 20_000.0, 32_000.0, 47_000.0, 51_000.0, 71_000.0];
 
 /// Largest deviations of the table from the exact profile that the tests accept: relative
 /// pressure and density, absolute temperature (K) and absolute wind (m/s).
@@ -108,35 +113,114 @@ pub struct TableTolerance {
     pub wind_mps: f64,
 }
 
-/// Cubic Hermite coefficients on a cell's local coordinate s ∈ [0, 1]: f = c₀ + s(c₁ + s(c₂ + s c₃)).
+/// A cubic in σ, the offset from a piece's start in units of the table step:
+/// f = c₀ + σ(c₁ + σ(c₂ + σ c₃)).
 type Cubic = [f64; 4];
 
-/// The cubic with values f₀, f₁ and slopes (per unit s) d₀, d₁ at s = 0 and s = 1.
-fn hermite(f0: f64, f1: f64, d0: f64, d1: f64) -> Cubic {
+/// The cubic Hermite interpolant on σ ∈ [0, w] with values f₀, f₁ and derivatives (per unit σ)
+/// d₀, d₁ at its ends: the standard form in u = σ/w, with cᵢ divided by wⁱ.
+fn hermite(w: f64, f0: f64, f1: f64, d0: f64, d1: f64) -> Cubic {
+    let (d0, d1) = (d0 * w, d1 * w);
     [
         f0,
-        d0,
-        3.0 * (f1 - f0) - 2.0 * d0 - d1,
-        2.0 * (f0 - f1) + d0 + d1,
+        d0 / w,
+        (3.0 * (f1 - f0) - 2.0 * d0 - d1) / (w * w),
+        (2.0 * (f0 - f1) + d0 + d1) / (w * w * w),
     ]
 }
 
-fn eval_cubic(c: &Cubic, s: f64) -> f64 {
-    c[0] + s * (c[1] + s * (c[2] + s * c[3]))
+fn eval_cubic(c: &Cubic, sigma: f64) -> f64 {
+    c[0] + sigma * (c[1] + sigma * (c[2] + sigma * c[3]))
 }
 
-/// One cell [H_k, H_k + step] of the table.
+/// The exact profile and its one-sided z-derivatives at one end of a piece.
+struct Node {
+    air: AirState,
+    /// d/dz of (T, p, ρ, u, v).
+    slope: [f64; 5],
+}
+
+/// The exact profile at `z` with the derivatives of the layer of lapse rate `lapse` (K/m′) and
+/// the branch of v `above` sea level or not.
+fn node(z: f64, lapse: f64, above: bool) -> Node {
+    let air = midlatitude_exact(z);
+    // dH/dz = (r₀/(r₀ + z))² (USSA 1976 eq 18 differentiated).
+    let dh_dz = (R0_GEOPOTENTIAL / (R0_GEOPOTENTIAL + z)).powi(2);
+    let t = air.temperature_k;
+    let hydro = -G0 / (R_AIR * t);
+    Node {
+        air,
+        slope: [
+            lapse * dh_dz,
+            air.pressure_pa * hydro * dh_dz,
+            air.density_kg_m3 * (hydro - lapse / t) * dh_dz,
+            midlatitude_wind_east_dz(z),
+            midlatitude_wind_north_dz(z, above),
+        ],
+    }
+}
+
+/// The five interpolants of one piece of a cell.
 #[derive(Clone, Copy, Debug)]
-struct TableCell {
-    /// Temperature at H_k (K) and its change over the cell (K).
-    temperature: [f64; 2],
+struct Piece {
+    temperature: Cubic,
     pressure: Cubic,
     density: Cubic,
     wind_east: Cubic,
     wind_north: Cubic,
 }
 
-/// The `midlatitude` profile tabulated in geopotential height (see the module documentation).
+impl Piece {
+    /// The piece from z₀ to z₁, inside one layer and one branch of v.
+    fn new(z0: f64, z1: f64) -> Piece {
+        // The layer's lapse rate from the exact temperatures (T is linear in H in a layer).
+        let (h0, h1) = (
+            geopotential_from_geometric(z0),
+            geopotential_from_geometric(z1),
+        );
+        let lapse = (standard_at(z1).temperature_k - standard_at(z0).temperature_k) / (h1 - h0);
+        let above = z0 + z1 > 0.0;
+        let (a, b) = (node(z0, lapse, above), node(z1, lapse, above));
+        let w = (z1 - z0) / TABLE_STEP_M;
+        let cubic = |i: usize, f0: f64, f1: f64| {
+            hermite(
+                w,
+                f0,
+                f1,
+                a.slope[i] * TABLE_STEP_M,
+                b.slope[i] * TABLE_STEP_M,
+            )
+        };
+        Piece {
+            temperature: cubic(0, a.air.temperature_k, b.air.temperature_k),
+            pressure: cubic(1, a.air.pressure_pa, b.air.pressure_pa),
+            density: cubic(2, a.air.density_kg_m3, b.air.density_kg_m3),
+            wind_east: cubic(3, a.air.wind_east_mps, b.air.wind_east_mps),
+            wind_north: cubic(4, a.air.wind_north_mps, b.air.wind_north_mps),
+        }
+    }
+
+    fn air(&self, sigma: f64) -> AirState {
+        AirState {
+            wind_east_mps: eval_cubic(&self.wind_east, sigma),
+            wind_north_mps: eval_cubic(&self.wind_north, sigma),
+            temperature_k: eval_cubic(&self.temperature, sigma),
+            pressure_pa: eval_cubic(&self.pressure, sigma),
+            density_kg_m3: eval_cubic(&self.density, sigma),
+        }
+    }
+}
+
+/// One cell [z_k, z_k + step] of the table: one piece, or two split at a layer base.
+#[derive(Clone, Debug)]
+struct TableCell {
+    /// Where the upper piece starts, in steps from z_k; +∞ for a cell with one piece.
+    split: f64,
+    lower: Piece,
+    upper: Option<Box<Piece>>,
+}
+
+/// The `midlatitude` profile tabulated in geometric height (see the module documentation).
 #[derive(Debug)]
 struct ProfileTable {
     cells: Vec<TableCell>,
@@ -145,50 +229,22 @@ struct ProfileTable {
 impl ProfileTable {
     fn build() -> ProfileTable {
         let n = ((TABLE_TOP_M - TABLE_BOTTOM_M) / TABLE_STEP_M).round() as usize;
-        let node = |k: usize| TABLE_BOTTOM_M + k as f64 * TABLE_STEP_M;
+        let kinks = LAYER_BASES_M.map(geometric_from_geopotential);
         let cells = (0..n)
             .map(|k| {
-                let (h0, h1) = (node(k), node(k + 1));
-                let (z0, z1) = (
-                    geometric_from_geopotential(h0),
-                    geometric_from_geopotential(h1),
-                );
-                let (a0, a1) = (standard_at_geopotential(h0), standard_at_geopotential(h1));
-                // dz/dH = r₀²/(r₀ − H)² (derivative of the inverse of USSA 1976 eq 18).
-                let dz_dh = |h: f64| (R0_GEOPOTENTIAL / (R0_GEOPOTENTIAL - h)).powi(2);
-                // Hydrostatic equation in geopotential height: dp/dH = −p g₀/(R T).
-                let dp = |a: &crate::atmosphere::StandardAir| {
-                    -a.pressure_pa * G0 / (R_AIR * a.temperature_k)
-                };
-                // ρ = p/(R T): dρ/dH = ρ (p′/p − T′/T), with the cell's (one layer's) lapse rate.
-                let lapse = (a1.temperature_k - a0.temperature_k) / TABLE_STEP_M;
-                let drho = |a: &crate::atmosphere::StandardAir, lapse: f64| {
-                    a.density_kg_m3 * (-G0 / (R_AIR * a.temperature_k) - lapse / a.temperature_k)
-                };
-                // v has a kink at sea level, a node: the cell's side decides the derivative.
-                let above = h0 + h1 > 0.0;
-                let s = TABLE_STEP_M;
-                TableCell {
-                    temperature: [a0.temperature_k, a1.temperature_k - a0.temperature_k],
-                    pressure: hermite(a0.pressure_pa, a1.pressure_pa, dp(&a0) * s, dp(&a1) * s),
-                    density: hermite(
-                        a0.density_kg_m3,
-                        a1.density_kg_m3,
-                        drho(&a0, lapse) * s,
-                        drho(&a1, lapse) * s,
-                    ),
-                    wind_east: hermite(
-                        midlatitude_wind_east_mps(z0),
-                        midlatitude_wind_east_mps(z1),
-                        midlatitude_wind_east_dz(z0) * dz_dh(h0) * s,
-                        midlatitude_wind_east_dz(z1) * dz_dh(h1) * s,
-                    ),
-                    wind_north: hermite(
-                        midlatitude_wind_north_mps(z0),
-                        midlatitude_wind_north_mps(z1),
-                        midlatitude_wind_north_dz(z0, above) * dz_dh(h0) * s,
-                        midlatitude_wind_north_dz(z1, above) * dz_dh(h1) * s,
-                    ),
+                let z0 = TABLE_BOTTOM_M + k as f64 * TABLE_STEP_M;
+                let z1 = z0 + TABLE_STEP_M;
+                match kinks.iter().find(|&&zb| zb > z0 && zb < z1) {
+                    Some(&zb) => TableCell {
+                        split: (zb - z0) / TABLE_STEP_M,
+                        lower: Piece::new(z0, zb),
+                        upper: Some(Box::new(Piece::new(zb, z1))),
+                    },
+                    None => TableCell {
+                        split: f64::INFINITY,
+                        lower: Piece::new(z0, z1),
+                        upper: None,
+                    },
                 }
             })
             .collect();
@@ -197,29 +253,26 @@ impl ProfileTable {
 
     /// The tabulated air at geometric height `alt_m`; the exact formulas outside the table.
     fn air(&self, alt_m: f64) -> AirState {
-        let x = (geopotential_from_geometric(alt_m) - TABLE_BOTTOM_M) * (1.0 / TABLE_STEP_M);
-        // For x ≥ 0 the truncating cast is the floor (and cheaper than a `floor` call on the
-        // baseline x86-64 target); a negative, too large or NaN x has no cell.
-        let cell = if x >= 0.0 {
-            self.cells.get(x as usize)
-        } else {
-            None
-        };
-        let Some(c) = cell else {
+        let x = (alt_m - TABLE_BOTTOM_M) * (1.0 / TABLE_STEP_M);
+        // A negative, too large or NaN x has no cell. Inside, the truncating cast to i32 is the
+        // floor (cheaper than a `floor` call on the baseline x86-64 target, and than a cast
+        // through u64).
+        if !(x >= 0.0 && x < self.cells.len() as f64) {
+            return midlatitude_exact(alt_m);
+        }
+        let k = x as i32;
+        let Some(c) = self.cells.get(k as usize) else {
             return midlatitude_exact(alt_m);
         };
-        let s = x - (x as usize) as f64;
-        AirState {
-            wind_east_mps: eval_cubic(&c.wind_east, s),
-            wind_north_mps: eval_cubic(&c.wind_north, s),
-            temperature_k: c.temperature[0] + s * c.temperature[1],
-            pressure_pa: eval_cubic(&c.pressure, s),
-            density_kg_m3: eval_cubic(&c.density, s),
+        let s = x - f64::from(k);
+        match &c.upper {
+            Some(upper) if s >= c.split => upper.air(s - c.split),
+            _ => c.lower.air(s),
         }
     }
 }
 
-/// The table of the `midlatitude` profile, built on first use (≈ 1 700 cells, under a
+/// The table of the `midlatitude` profile, built on first use (1 720 cells, about a
 /// millisecond) and shared by every instance and thread.
 fn midlatitude_table() -> &'static ProfileTable {
     static TABLE: OnceLock<ProfileTable> = OnceLock::new();
@@ -325,18 +378,26 @@ mod tests {
         let table = midlatitude_table();
         let tol = TABLE_TOLERANCE;
         let (mut ep, mut er, mut et, mut ew) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
-        // Every 0.7 m over the whole range (not commensurate with the 50 m′ cells), plus every
-        // node and layer base from both sides.
+        // Every 0.7 m over the whole range (not commensurate with the 50 m cells), plus every
+        // node, cell middle and kink from both sides.
         let mut heights: Vec<f64> = (0..)
             .map(|i| -1_000.0 + 0.7 * i as f64)
             .take_while(|z| *z <= TOP_M)
             .collect();
-        for h in [
-            0.0, 11_000.0, 20_000.0, 32_000.0, 47_000.0, 51_000.0, 71_000.0, 84_000.0,
-        ] {
-            let z = geometric_from_geopotential(h);
-            heights.extend([z - 1e-7, z, z + 1e-7]);
+        for z in LAYER_BASES_M
+            .map(geometric_from_geopotential)
+            .into_iter()
+            .chain([0.0, TABLE_BOTTOM_M, TABLE_TOP_M])
+        {
+            heights.extend([z - 1e-7, z, z + 1e-7, z - 1e-3, z + 1e-3]);
         }
+        for k in 0..1_720 {
+            let z = TABLE_BOTTOM_M + k as f64 * TABLE_STEP_M;
+            heights.extend([z, z + 0.5 * TABLE_STEP_M]);
+        }
+        let heights = heights
+            .into_iter()
+            .filter(|z| (-1_000.0..=TOP_M).contains(z));
         for z in heights {
             let a = table.air(z);
             let e = midlatitude_exact(z);
@@ -372,6 +433,9 @@ mod tests {
         // Above the table the exact formulas answer.
         let a = w.air(0.0, 0.0, 0.0, 85_500.0).unwrap();
         assert_eq!(a, midlatitude_exact(85_500.0));
+        // The layer bases are split points of their cells (one cell per base).
+        let table = midlatitude_table();
+        assert_eq!(table.cells.iter().filter(|c| c.upper.is_some()).count(), 6);
     }
 
     #[test]
