@@ -3,6 +3,8 @@
 //!
 //! The cube is written with habrisk's own GRIB2 writer into a temporary folder (simple packing);
 //! when `HABRISK_SHARED_DATA` is set the real DC-region file (complex packing 5.3) is loaded too.
+//! `builtin_air`: one `air()` of the built-in `midlatitude` profile (its table) against the exact
+//! formulas it tabulates (USSA 1976 `standard_at` and the two wind functions).
 //! Run: `cargo bench --bench weather -- --warm-up-time 1 --measurement-time 3`.
 
 use std::hint::black_box;
@@ -140,5 +142,37 @@ fn bench_weather(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, bench_weather);
+fn bench_builtin_air(c: &mut Criterion) {
+    use habrisk::atmosphere::standard_at;
+    use habrisk::weather::builtin::{
+        BuiltinWeather, midlatitude_wind_east_mps, midlatitude_wind_north_mps,
+    };
+    let w = BuiltinWeather::new("midlatitude", 0.0).expect("built-in profile");
+    // 1 000 heights through the whole flight band, in the order an ascent meets them.
+    let heights: Vec<f64> = (0..1000).map(|i| 30.0 * i as f64 + 0.37).collect();
+    let mut group = c.benchmark_group("builtin_air");
+    group.throughput(criterion::Throughput::Elements(heights.len() as u64));
+    group.bench_function("table", |b| {
+        b.iter(|| {
+            for &z in &heights {
+                black_box(w.air(0.0, 39.0, -77.0, black_box(z)).ok());
+            }
+        })
+    });
+    group.bench_function("exact_formulas", |b| {
+        b.iter(|| {
+            for &z in &heights {
+                let z = black_box(z);
+                black_box((
+                    standard_at(z),
+                    midlatitude_wind_east_mps(z),
+                    midlatitude_wind_north_mps(z),
+                ));
+            }
+        })
+    });
+    group.finish();
+}
+
+criterion_group!(benches, bench_weather, bench_builtin_air);
 criterion_main!(benches);
