@@ -31,7 +31,9 @@
 //! rounding; for the jet |u⁗| ≤ 31·12/4 500⁴ (m/s)/m⁴ gives ≈ 1.5e-8 m/s. The test
 //! `the_table_matches_the_exact_profile` samples the whole range, and both sides of every kink,
 //! against the exact formulas and holds [`TABLE_TOLERANCE`] (pressure and density 1e-9 relative,
-//! temperature 1e-9 K, wind 1e-7 m/s). Above the table (85–86 km) the exact formulas answer.
+//! temperature 1e-9 K, wind 1e-7 m/s); `flights_on_the_table_match_flights_on_the_exact_profile`
+//! flies standard-profile members on both (landings agree to 1e-9°). Above the table (85–86 km)
+//! the exact formulas answer.
 //! The table replaced a `powf` and two `exp` per evaluation, about a third of the
 //! standard-profile ensemble's time.
 
@@ -436,6 +438,87 @@ mod tests {
         // The layer bases are split points of their cells (one cell per base).
         let table = midlatitude_table();
         assert_eq!(table.cells.iter().filter(|c| c.upper.is_some()).count(), 6);
+    }
+
+    /// The same profile from the exact formulas, to fly against the table.
+    struct Exact(BuiltinWeather);
+
+    impl Weather for Exact {
+        fn air(&self, _t: f64, _lat: f64, _lon: f64, z: f64) -> Result<AirState, OutOfCoverage> {
+            if !(-1_000.0..=TOP_M).contains(&z) {
+                return Err(OutOfCoverage);
+            }
+            Ok(midlatitude_exact(z))
+        }
+        fn surface(&self, t: f64, lat: f64, lon: f64) -> Result<SurfaceState, OutOfCoverage> {
+            self.0.surface(t, lat, lon)
+        }
+        fn columns(&self) -> ColumnGrid {
+            self.0.columns()
+        }
+        fn info(&self) -> WeatherInfo {
+            self.0.info()
+        }
+    }
+
+    /// End to end: standard-profile members flown on the table land where they land on the exact
+    /// formulas, to far better than the 1e-6° and 1 ms that `members.csv` prints.
+    #[test]
+    fn flights_on_the_table_match_flights_on_the_exact_profile() {
+        use crate::ensemble::{EnsembleSpec, LaunchSite, NoZones, StandardModels, fly_member};
+        use crate::ensemble::{MemberDraw, WindErrorField};
+        use crate::plan::Uncertainty;
+        let table = BuiltinWeather::new("midlatitude", 150.0).unwrap();
+        let exact = Exact(table.clone());
+        let models = StandardModels {
+            ascent_rate_mps: 5.0,
+            burst_altitude_m: 30_000.0,
+            descent_rate_mps: 5.0,
+        };
+        let u = Uncertainty::default();
+        fn spec<'a>(
+            w: &'a dyn Weather,
+            models: &'a StandardModels,
+            u: &'a Uncertainty,
+        ) -> EnsembleSpec<'a> {
+            EnsembleSpec {
+                weather: w,
+                models,
+                zones: &NoZones,
+                uncertainty: u,
+                seed: 3,
+                launch: LaunchSite {
+                    time_unix_s: 1.777e9,
+                    lat_deg: 39.657,
+                    lon_deg: -77.934,
+                    alt_m: None,
+                },
+                time_step_s: 60.0,
+                max_duration_s: 6.0 * 3600.0,
+                keep_paths_below: 0,
+                keep_every_s: 60.0,
+            }
+        }
+        let (mut dpos, mut dt) = (0.0f64, 0.0f64);
+        for member in 0..20 {
+            let draw = MemberDraw::draw(&u, 3, member);
+            let end = |w: &dyn Weather| {
+                let field =
+                    WindErrorField::new(3, member, w.columns(), u.wind_direction_deg, u.wind_speed);
+                let r = fly_member(&spec(w, &models, &u), &draw, &field, &mut |_| {}).unwrap();
+                assert_eq!(r.status, crate::outcome::FlightStatus::Landed);
+                r.end.state
+            };
+            let (a, b) = (end(&table), end(&exact));
+            dpos = dpos
+                .max((a.lat_deg - b.lat_deg).abs())
+                .max((a.lon_deg - b.lon_deg).abs());
+            dt = dt.max((a.t_s - b.t_s).abs());
+            assert!((a.alt_m - b.alt_m).abs() < 1e-6, "member {member}");
+        }
+        assert!(dpos < 1e-9, "landing moved by {dpos:e}°");
+        assert!(dt < 1e-5, "landing time moved by {dt:e} s");
+        eprintln!("table vs exact flights: landing within {dpos:e}°, {dt:e} s");
     }
 
     #[test]
