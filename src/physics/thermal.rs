@@ -269,12 +269,6 @@ impl HeatFlows {
     }
 }
 
-/// Natural-convection Nusselt number of a sphere, Nu = 2 + 0.6 Ra^¼ (DESIGN.md; the Ranz–Marshall
-/// form used by Farley 2005).
-pub fn natural_nusselt(rayleigh: f64) -> f64 {
-    2.0 + 0.6 * rayleigh.max(0.0).sqrt().sqrt()
-}
-
 /// Forced-convection Nusselt number of a sphere, Nu = 2 + 0.47 Re^½ Pr^⅓ (Farley 2005).
 pub fn forced_nusselt(reynolds: f64, prandtl: f64) -> f64 {
     2.0 + 0.47 * reynolds.max(0.0).sqrt() * super::balloon::cube_root(prandtl)
@@ -345,9 +339,10 @@ impl Convection {
         }
     }
 
-    /// The Nusselt number at a film temperature and d(Nu·ΔT)/dΔT. With
-    /// Nu = 2 + 0.6 (c|ΔT|)^¼ the derivative is 2 + 0.75 (c|ΔT|)^¼; in the forced regime Nu does
-    /// not depend on ΔT.
+    /// The Nusselt number at a film temperature and d(Nu·ΔT)/dΔT: the larger of the forced one
+    /// and the natural-convection Nusselt number of a sphere, Nu = 2 + 0.6 Ra^¼ (DESIGN.md; the
+    /// Ranz–Marshall form used by Farley 2005) with Ra = c|ΔT|, whose derivative is
+    /// 2 + 0.75 (c|ΔT|)^¼; in the forced regime Nu does not depend on ΔT.
     fn nusselt_and_slope(&self, film_temperature_k: f64) -> (f64, f64) {
         let quarter = (self.rayleigh_per_k * (film_temperature_k - self.fluid_temperature_k).abs())
             .sqrt()
