@@ -87,8 +87,8 @@ pub struct WindErrorField {
     rows_per_deg_lat: f64,
     sd_direction_rad: f64,
     sd_speed: f64,
-    /// The last cell's corner values (i₀, j₀, [(a, b); 4]): a balloon stays in one cell for many
-    /// steps, so the hashes and the trigonometry are computed once per cell.
+    /// The last cell visited and its bilinear coefficients ([`CellCache`]): a balloon stays in
+    /// one cell for many steps, so the hashes and the trigonometry are computed once per cell.
     cache: Cell<CellCache>,
 }
 
