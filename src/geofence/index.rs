@@ -1,7 +1,7 @@
 //! The zone index and the exact 4-D crossing test.
 //!
 //! [`ZoneIndex`] holds an R-tree of the bounding boxes of every polygon ("part") of every zone
-//! and, per part, an R-tree of its edges. A [`ZoneTracker`] follows one member: for each path
+//! and, per part, its edges (a flat list for short rings, an R-tree for long ones). A [`ZoneTracker`] follows one member: for each path
 //! segment it finds the parts whose box meets the segment's box, cuts the segment to the part
 //! inside the zone's altitude band ([`super::vertical::band_interval`]) and its active times,
 //! and intersects that sub-segment with the footprint: an end inside (crossing-number test with
@@ -45,7 +45,56 @@ struct Part {
     zone: usize,
     min: [f64; 2],
     max: [f64; 2],
-    edges: RTree<Edge>,
+    edges: PartEdges,
+}
+
+/// A part's edges: a contiguous list scanned whole when it is short (a circle of 12–64 edges, a
+/// small polygon: the scan beats the tree's descent), an R-tree when it is long (the FRZ's
+/// hundreds of densified edges, a national border).
+#[derive(Debug)]
+enum PartEdges {
+    Flat(Vec<Edge>),
+    Tree(RTree<Edge>),
+}
+
+/// Parts with at most this many edges keep them as a flat list. Measured with callgrind on the
+/// corridor-dense bench (12-edge zones): the tree's node descent cost more than testing every
+/// edge's box.
+const FLAT_EDGES: usize = 32;
+
+impl PartEdges {
+    fn new(edges: Vec<Edge>) -> PartEdges {
+        if edges.len() <= FLAT_EDGES {
+            PartEdges::Flat(edges)
+        } else {
+            PartEdges::Tree(RTree::bulk_load(edges))
+        }
+    }
+
+    /// Calls `f` with every edge whose box meets `env` (boundary included), as the tree's
+    /// `locate_in_envelope_intersecting` does.
+    fn for_each_meeting(&self, env: &AABB<[f64; 2]>, mut f: impl FnMut(&Edge)) {
+        match self {
+            PartEdges::Flat(edges) => {
+                let (lo, hi) = (env.lower(), env.upper());
+                for e in edges {
+                    let (emin, emax) = (
+                        [e.a[0].min(e.b[0]), e.a[1].min(e.b[1])],
+                        [e.a[0].max(e.b[0]), e.a[1].max(e.b[1])],
+                    );
+                    if emin[0] <= hi[0] && emin[1] <= hi[1] && emax[0] >= lo[0] && emax[1] >= lo[1]
+                    {
+                        f(e);
+                    }
+                }
+            }
+            PartEdges::Tree(tree) => {
+                for e in tree.locate_in_envelope_intersecting(*env) {
+                    f(e);
+                }
+            }
+        }
+    }
 }
 
 /// What the tracker needs of a zone, copied out of [`Zone`] (small and cache-friendly).
@@ -117,7 +166,7 @@ impl ZoneIndex {
                         zone: zi,
                         min: [min[0] + s, min[1]],
                         max: [max[0] + s, max[1]],
-                        edges: RTree::bulk_load(shifted),
+                        edges: PartEdges::new(shifted),
                     });
                 }
             }
@@ -184,11 +233,11 @@ impl ZoneIndex {
 
 impl Part {
     /// Crossing-number point-in-polygon over every ring of the part (even-odd: holes excluded),
-    /// with the edges found by the tree along the ray to the east. Exact away from the boundary.
+    /// with the edges whose boxes meet the ray to the east. Exact away from the boundary.
     fn crossing_parity(&self, p: [f64; 2]) -> bool {
         let ray = AABB::from_corners(p, [self.max[0].max(p[0]), p[1]]);
         let mut inside = false;
-        for e in self.edges.locate_in_envelope_intersecting(ray) {
+        self.edges.for_each_meeting(&ray, |e| {
             let (a, b) = (e.a, e.b);
             // Half-open rule: an edge counts when it straddles the ray's latitude.
             if (a[1] > p[1]) != (b[1] > p[1]) {
@@ -208,7 +257,7 @@ impl Part {
                     inside = !inside;
                 }
             }
-        }
+        });
         inside
     }
 
@@ -221,13 +270,13 @@ impl Part {
     fn first_edge_hit(&self, p: [f64; 2], q: [f64; 2]) -> Option<f64> {
         let env = AABB::from_corners(p, q);
         let mut best: Option<f64> = None;
-        for e in self.edges.locate_in_envelope_intersecting(env) {
+        self.edges.for_each_meeting(&env, |e| {
             if let Some(u) = segment_hit(p, q, e.a, e.b)
                 && best.is_none_or(|b| u < b)
             {
                 best = Some(u);
             }
-        }
+        });
         best
     }
 

@@ -154,12 +154,19 @@ impl MapView {
         // Only zones the flight reaches (some member entered or landed in them) widen the frame;
         // the others are drawn where they cross it and pointed at from its edge when outside
         // (never a frame stretched to a far zone with an empty band between).
-        let reached = |id: &str| {
-            data.zones
-                .iter()
-                .any(|z| z.id == id && (z.entry.k > 0 || z.landing.k > 0))
-        };
-        for z in data.zone_outlines.iter().filter(|z| reached(&z.id)) {
+        // A set of the reached ids, not a scan of every zone per outline: with a national or
+        // corridor-dense file (10 000 zones) the scan was 10⁸ string comparisons (callgrind).
+        let reached: std::collections::BTreeSet<&str> = data
+            .zones
+            .iter()
+            .filter(|z| z.entry.k > 0 || z.landing.k > 0)
+            .map(|z| z.id.as_str())
+            .collect();
+        for z in data
+            .zone_outlines
+            .iter()
+            .filter(|z| reached.contains(z.id.as_str()))
+        {
             let mut ze = Extent::empty();
             for poly in &z.footprint.0 {
                 for c in poly.exterior().coords() {

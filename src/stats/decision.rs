@@ -14,6 +14,8 @@
 //! the GO test (as if each had it) and *against* it in the NO-GO test (as if none had it), so
 //! neither decision rests on a guess about what they did.
 
+use std::collections::BTreeMap;
+
 use super::binomial::{
     clopper_pearson_lower, clopper_pearson_upper, lower_continuous, upper_continuous, wilson,
 };
@@ -352,14 +354,37 @@ pub fn decide(
     let alpha = (1.0 - rule.confidence) * rule.alpha_share;
     let alpha_per_test = alpha / tests.max(1) as f64;
 
+    // Zones share counts (most of a large zone set has none or a few events) and N, U and the
+    // level are common to all: the tests and estimates are pure functions of the count (and the
+    // threshold), so each distinct one is computed once. With 10 000 zones, unmemoised
+    // projections (`members_to_decide`, a bisection over the beta function) were 5.7 G
+    // instructions of a 500-member run (callgrind, issue 17).
+    let mut tests_by_count: BTreeMap<(u64, u64), ThresholdTest> = BTreeMap::new();
+    let mut estimates: BTreeMap<u64, EventEstimate> = BTreeMap::new();
+    let mut estimate_of = |k: u64| -> Result<EventEstimate> {
+        if let Some(e) = estimates.get(&k) {
+            return Ok(*e);
+        }
+        let e = estimate(k, members, rule.confidence)?;
+        estimates.insert(k, e);
+        Ok(e)
+    };
     let mut zone_decisions = Vec::with_capacity(zones.len());
     for z in zones {
-        let t = test_event(z.events(), unknown, members, z.threshold, alpha_per_test)?;
+        let key = (z.events(), z.threshold.to_bits());
+        let t = match tests_by_count.get(&key) {
+            Some(t) => *t,
+            None => {
+                let t = test_event(z.events(), unknown, members, z.threshold, alpha_per_test)?;
+                tests_by_count.insert(key, t);
+                t
+            }
+        };
         zone_decisions.push(ZoneDecision {
             kind: z.kind,
             threshold: z.threshold,
-            entry: estimate(z.entries, members, rule.confidence)?,
-            landing: estimate(z.landings, members, rule.confidence)?,
+            entry: estimate_of(z.entries)?,
+            landing: estimate_of(z.landings)?,
             bound: t.bound,
             lower_bound: t.lower_bound,
             decision: t.decision,
