@@ -1,14 +1,15 @@
 //! The zone index and the exact 4-D crossing test.
 //!
 //! [`ZoneIndex`] holds an R-tree of the bounding boxes of every polygon ("part") of every zone
-//! and, per part, its edges (a flat list for short rings, an R-tree for long ones). A [`ZoneTracker`] follows one member: for each path
-//! segment it finds the parts whose box meets the segment's box, cuts the segment to the part
-//! inside the zone's altitude band ([`super::vertical::band_interval`]) and its active times,
-//! and intersects that sub-segment with the footprint: an end inside (crossing-number test with
-//! the edge tree), or the sub-segment meeting an edge (robust orientation predicates,
-//! Shewchuk's adaptive arithmetic through geo's `RobustKernel`). The boundary counts as inside.
-//! Segments are straight lines in longitude/latitude (they are seconds of flight long); zone
-//! edges were densified along great circles on load.
+//! and, per part, its edges (a flat list for short rings, an R-tree for long ones). A
+//! [`ZoneTracker`] follows one member: for each path segment it finds the parts whose box meets
+//! the segment's box, cuts the segment to the part inside the zone's altitude band
+//! ([`super::vertical::band_interval`]) and its active times, and intersects that sub-segment
+//! with the footprint: an end inside (crossing-number test over the edges), or the sub-segment
+//! meeting an edge (robust orientation predicates, Shewchuk's adaptive arithmetic through geo's
+//! `RobustKernel`). The boundary counts as inside. Segments are straight lines in
+//! longitude/latitude (they are seconds of flight long); zone edges were densified along great
+//! circles on load.
 //!
 //! Antimeridian: a zone that crosses it has longitudes beyond 180 (see [`super::Zone`]); a part
 //! reaching past 180 is indexed a second time shifted by −360°, and a segment that crosses it is
