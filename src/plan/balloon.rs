@@ -1,0 +1,112 @@
+//! `[balloon]` and `[[payload.packages]]` validation.
+
+use super::*;
+use crate::error::Result;
+
+/// `[[payload.packages]]`: at least one, each 1 g..1 000 kg with a face area 1 mm²..100 m² when
+/// given; together no heavier than the whole payload (`payload.mass` includes them).
+pub(super) fn parse_packages(
+    v: &Validator,
+    payload_kg: f64,
+    list: Vec<RawPackage>,
+) -> Result<Vec<PayloadPackage>> {
+    if list.is_empty() {
+        return Err(v.err(
+            "payload.packages",
+            "an empty list: give at least one package, or leave packages out (one package of the payload mass)",
+        ));
+    }
+    let mut out = Vec::with_capacity(list.len());
+    for (i, p) in list.into_iter().enumerate() {
+        let mass_kg = v.range(&format!("payload.packages[{i}].mass"), p.mass, 1e-3, 1000.0)?;
+        let face_area_m2 = match p.face_area {
+            None => None,
+            Some(a) => {
+                Some(v.range(&format!("payload.packages[{i}].face_area"), a, 1e-6, 100.0)?)
+            }
+        };
+        out.push(PayloadPackage {
+            mass_kg,
+            face_area_m2,
+        });
+    }
+    let total: f64 = out.iter().map(|p| p.mass_kg).sum();
+    if total > payload_kg * (1.0 + 1e-9) {
+        return Err(v.err(
+            "payload.packages",
+            format!("the packages weigh {total} kg together, more than payload.mass {payload_kg} kg, which includes them"),
+        ));
+    }
+    Ok(out)
+}
+
+pub(super) fn parse_balloon(v: &Validator, b: RawBalloon) -> Result<BalloonSection> {
+    let mass_kg = v.opt_positive("balloon.mass", b.mass)?;
+    let burst_diameter_m = v.opt_positive("balloon.burst_diameter", b.burst_diameter)?;
+    if b.type_code.is_none() && (mass_kg.is_none() || burst_diameter_m.is_none()) {
+        return Err(v.err(
+            "balloon",
+            "give a balloon type (see `habrisk balloons`) or both mass and burst_diameter",
+        ));
+    }
+    if let Some(m) = mass_kg {
+        v.range("balloon.mass", m, 0.01, 50.0)?;
+    }
+    if let Some(d) = burst_diameter_m {
+        v.range("balloon.burst_diameter", d, 0.5, 100.0)?;
+    }
+    let gas = match b.gas.as_deref().unwrap_or("helium") {
+        "helium" => Gas::Helium,
+        "hydrogen" => Gas::Hydrogen,
+        other => {
+            return Err(v.err(
+                "balloon.gas",
+                format!("`{other}` is not a lifting gas: use \"helium\" or \"hydrogen\""),
+            ));
+        }
+    };
+    let lift = match (b.neck_lift, b.gas_mass) {
+        (Some(_), Some(_)) => {
+            return Err(v.err("balloon", "give neck_lift or gas_mass, not both"));
+        }
+        (Some(n), None) => Lift::NeckLift {
+            kg: v.range("balloon.neck_lift", n, 1e-3, 1000.0)?,
+        },
+        (None, Some(g)) => Lift::GasMass {
+            kg: v.range("balloon.gas_mass", g, 1e-4, 1000.0)?,
+        },
+        (None, None) => {
+            return Err(v.err(
+                "balloon",
+                "give neck_lift (kg, measured at the neck without the payload) or gas_mass (kg)",
+            ));
+        }
+    };
+    let drag = match b.drag {
+        None => DragChoice::Calibrated,
+        Some(toml::Value::String(s)) if s == "calibrated" => DragChoice::Calibrated,
+        Some(toml::Value::String(s)) if s == "astra" => DragChoice::Astra,
+        Some(toml::Value::String(s)) if s == "conner" => DragChoice::Conner,
+        Some(toml::Value::String(s)) if s == "morrison" => DragChoice::Morrison,
+        Some(toml::Value::Float(cd)) => {
+            DragChoice::Constant(v.range("balloon.drag", cd, 0.01, 2.0)?)
+        }
+        Some(toml::Value::Integer(cd)) => {
+            DragChoice::Constant(v.range("balloon.drag", cd as f64, 0.01, 2.0)?)
+        }
+        Some(other) => {
+            return Err(v.err(
+                "balloon.drag",
+                format!("{other} is not a drag model: use \"calibrated\" (default), \"astra\", \"conner\", \"morrison\" or a number"),
+            ));
+        }
+    };
+    Ok(BalloonSection {
+        type_code: b.type_code,
+        mass_kg,
+        burst_diameter_m,
+        gas,
+        lift,
+        drag,
+    })
+}

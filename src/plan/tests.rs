@@ -1,0 +1,171 @@
+use super::*;
+use std::path::Path;
+
+const STANDARD: &str = r#"
+[launch]
+time = "2024-01-01T01:00:00Z"
+latitude = 39.0
+longitude = -76.9
+[flight]
+profile = "standard"
+ascent_rate = 5.0
+burst_altitude = 30000.0
+descent_rate = 5.0
+"#;
+
+fn parse(text: &str) -> Result<FlightPlan> {
+    FlightPlan::parse(text, Path::new("plan.toml"))
+}
+
+fn message(text: &str) -> String {
+    parse(text).unwrap_err().to_string()
+}
+
+#[test]
+fn a_standard_plan_parses_with_defaults() {
+    let p = parse(STANDARD).unwrap();
+    assert_eq!(p.flight.profile, Profile::Standard);
+    assert_eq!(p.members, 1000);
+    assert_eq!(p.weather, WeatherSpec::Builtin("midlatitude".into()));
+    assert_eq!(p.launch.time_unix_s(), 1_704_070_800.0);
+    assert_eq!(p.uncertainty, Uncertainty::default());
+}
+
+#[test]
+fn an_unknown_key_is_refused_with_its_line() {
+    let m = message(&STANDARD.replace("ascent_rate = 5.0", "ascent_rat = 5.0"));
+    assert!(m.starts_with("plan.toml: line 8"), "{m}");
+    assert!(m.contains("ascent_rat"), "{m}");
+}
+
+#[test]
+fn impossible_values_name_the_key() {
+    let m = message(&STANDARD.replace("latitude = 39.0", "latitude = 95.0"));
+    assert!(m.contains("launch.latitude") && m.contains("95"), "{m}");
+    let m = message(&format!("{STANDARD}[ensemble]\nmembers = 0\n"));
+    assert!(m.contains("ensemble.members"), "{m}");
+    let m =
+        message(&STANDARD.replace("longitude = -76.9", "longitude = -76.9\naltitude = 31000.0"));
+    assert!(m.contains("launch.altitude"), "{m}");
+    let plan = STANDARD.replace("longitude = -76.9", "longitude = -76.9\naltitude = 300.0");
+    let m = message(&plan.replace("30000.0", "200.0"));
+    assert!(
+        m.contains("flight.burst_altitude") && m.contains("not above"),
+        "{m}"
+    );
+}
+
+#[test]
+fn a_negative_payload_mass_is_refused() {
+    let plan = r#"
+[launch]
+time = "2024-01-01T01:00:00Z"
+latitude = 39.0
+longitude = -76.9
+[balloon]
+type = "k1500"
+neck_lift = 2.0
+[payload]
+mass = -1.0
+[parachute]
+descent_rate = 5.0
+"#;
+    let m = message(plan);
+    assert!(m.contains("payload.mass") && m.contains("-1"), "{m}");
+}
+
+const PHYSICAL: &str = r#"
+[launch]
+time = "2024-01-01T01:00:00Z"
+latitude = 39.0
+longitude = -76.9
+[balloon]
+type = "k1500"
+neck_lift = 2.0
+[parachute]
+descent_rate = 5.0
+"#;
+
+#[test]
+fn packages_default_to_one_package_of_the_payload_mass() {
+    let p = parse(&format!("{PHYSICAL}[payload]\nmass = 1.5\n")).unwrap();
+    assert_eq!(
+        p.payload_packages,
+        vec![PayloadPackage {
+            mass_kg: 1.5,
+            face_area_m2: None
+        }]
+    );
+    assert_eq!(p.suspension_separation_force_n, None);
+    assert!(parse(STANDARD).unwrap().payload_packages.is_empty());
+}
+
+#[test]
+fn packages_and_the_separation_force_are_read() {
+    let text = format!(
+        "{PHYSICAL}[payload]\nmass = 3.0\nsuspension_separation_force = 100\n\
+         [[payload.packages]]\nmass = 1.0\nface_area = 0.04\n\
+         [[payload.packages]]\nmass = 0.5\n"
+    );
+    let p = parse(&text).unwrap();
+    assert_eq!(p.payload_packages.len(), 2);
+    assert_eq!(p.payload_packages[0].face_area_m2, Some(0.04));
+    assert_eq!(p.payload_packages[1].face_area_m2, None);
+    assert_eq!(p.suspension_separation_force_n, Some(100.0));
+}
+
+#[test]
+fn packages_heavier_than_the_payload_are_refused() {
+    let text = format!(
+        "{PHYSICAL}[payload]\nmass = 1.0\n[[payload.packages]]\nmass = 0.8\n[[payload.packages]]\nmass = 0.8\n"
+    );
+    let m = message(&text);
+    assert!(m.contains("payload.packages") && m.contains("1.6"), "{m}");
+    let bad_area = format!(
+        "{PHYSICAL}[payload]\nmass = 1.0\n[[payload.packages]]\nmass = 0.8\nface_area = -1\n"
+    );
+    assert!(message(&bad_area).contains("payload.packages[0].face_area"));
+}
+
+#[test]
+fn a_thermal_step_beyond_the_verified_range_is_refused() {
+    let plan = r#"
+[launch]
+time = "2024-01-01T01:00:00Z"
+latitude = 39.0
+longitude = -76.9
+[flight]
+time_step = 90.0
+[balloon]
+type = "k1500"
+neck_lift = 2.0
+[payload]
+mass = 1.0
+[parachute]
+descent_rate = 5.0
+"#;
+    let m = message(plan);
+    assert!(
+        m.contains("flight.time_step") && m.contains("at most 60 s"),
+        "{m}"
+    );
+    let off = plan.replace("[payload]", "[thermal]\nenabled = false\n[payload]");
+    assert_eq!(parse(&off).unwrap().flight.time_step_s, 90.0);
+    let ok = plan.replace("time_step = 90.0", "time_step = 60.0");
+    assert_eq!(parse(&ok).unwrap().flight.time_step_s, 60.0);
+}
+
+#[test]
+fn wrong_types_are_refused() {
+    let m = message(&STANDARD.replace("latitude = 39.0", "latitude = \"north\""));
+    assert!(m.contains("line 4"), "{m}");
+}
+
+#[test]
+fn longitudes_are_normalised() {
+    assert_eq!(normalize_longitude(283.1), 283.1 - 360.0);
+    assert_eq!(normalize_longitude(-76.9), -76.9);
+    assert_eq!(normalize_longitude(180.0), 180.0);
+    assert_eq!(normalize_longitude(-180.0), -180.0);
+    assert_eq!(normalize_longitude(360.0), 0.0);
+}

@@ -1,0 +1,373 @@
+//! The interpolation kernel (paper IV): locating the 8 columns around a point, the vertical
+//! bracket search, and the wind / temperature / pressure / surface mix.
+
+use super::*;
+use crate::atmosphere::{G0, R_AIR};
+use crate::weather::OutOfCoverage;
+
+/// Horizontal and time location of a point: the 8 column offsets into `data` and their weights.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Corners {
+    base: [usize; 8],
+    pub(super) w: [f64; 8],
+    /// The 4 horizontal cells (for 2-D fields) and their bilinear weights.
+    cell: [usize; 4],
+    wh: [f64; 4],
+    /// Time fraction between the two times.
+    ft: f64,
+}
+
+impl Cube {
+    /// Trilinear weights of the 8 columns around (t, lat, lon); `None` outside the cube.
+    #[inline(always)]
+    pub(super) fn locate(&self, t: f64, lat: f64, lon: f64) -> Option<Corners> {
+        self.locate_in(&mut Bracket::default(), t, lat, lon)
+    }
+
+    /// [`Self::locate`] through a member's [`Bracket`]: while (t, lat, lon) stays in the cell and
+    /// forecast interval of the last query, their indices are reused (no time search, no range
+    /// checks beyond the cell's own); otherwise they are found afresh and remembered. The
+    /// fractions come from the same expressions either way, so the weights are those of a fresh
+    /// location (at a shared cell edge the two cells give the same blend).
+    #[inline(always)]
+    fn locate_in(&self, b: &mut Bracket, t: f64, lat: f64, lon: f64) -> Option<Corners> {
+        let a = &self.axes;
+        let y = (lat - a.lat0_deg) / a.dlat_deg;
+        // Longitude, measured eastwards from the west edge. lon and lon0 are both in −180..180
+        // (callers normalise), so one wrap suffices; fall back to rem_euclid for anything else.
+        let mut dx = lon - a.lon0_deg;
+        if dx < 0.0 {
+            dx += 360.0;
+        }
+        if !(0.0..360.0).contains(&dx) {
+            dx = dx.rem_euclid(360.0);
+        }
+        let x = dx / a.dlon_deg;
+        let times = &self.times_unix_s;
+        let nt = times.len();
+        let (i, j0, j1, fy, fx, k0, k1, ft);
+        let (bi, bj, bk) = (b.i as usize, b.j as usize, b.k as usize);
+        let same_cell = b.valid
+            && y >= bi as f64
+            && y <= (bi + 1) as f64
+            && x >= bj as f64
+            && x <= (bj + 1) as f64;
+        let same_time = same_cell
+            && match (times.get(bk), times.get(bk + 1)) {
+                (Some(&t0), Some(&t1)) => t >= t0 && t <= t1,
+                (Some(&t0), None) => nt == 1 && t == t0,
+                _ => false,
+            };
+        if same_time {
+            i = bi;
+            j0 = bj;
+            j1 = if bj + 1 == a.nlon { 0 } else { bj + 1 };
+            fy = (y - i as f64).clamp(0.0, 1.0);
+            fx = (x - j0 as f64).clamp(0.0, 1.0);
+            if nt == 1 {
+                (k0, k1, ft) = (0, 0, 0.0);
+            } else {
+                k0 = bk;
+                k1 = bk + 1;
+                ft = ((t - times[k0]) / (times[k1] - times[k0])).clamp(0.0, 1.0);
+            }
+        } else {
+            // Latitude.
+            let ymax = (a.nlat - 1) as f64;
+            if !(y >= -1e-9 && y <= ymax + 1e-9) {
+                return None;
+            }
+            i = (y.max(0.0) as usize).min(a.nlat - 2);
+            fy = (y - i as f64).clamp(0.0, 1.0);
+            (j0, j1, fx) = if a.lon_wraps {
+                let j = (x as usize).min(a.nlon - 1);
+                (j, (j + 1) % a.nlon, (x - j as f64).clamp(0.0, 1.0))
+            } else {
+                let xmax = (a.nlon - 1) as f64;
+                // A point a hair west of the west edge comes out near 360°: treat it as the edge.
+                let x = if x > 360.0 / a.dlon_deg - 1e-9 {
+                    0.0
+                } else {
+                    x
+                };
+                if x.is_nan() || x > xmax + 1e-9 {
+                    return None;
+                }
+                let j = (x as usize).min(a.nlon - 2);
+                (j, j + 1, (x - j as f64).clamp(0.0, 1.0))
+            };
+            // Time.
+            if !(t >= times[0] && t <= times[nt - 1]) {
+                return None;
+            }
+            (k0, k1, ft) = if nt == 1 {
+                (0, 0, 0.0)
+            } else {
+                let k = times
+                    .partition_point(|&x| x <= t)
+                    .saturating_sub(1)
+                    .min(nt - 2);
+                (
+                    k,
+                    k + 1,
+                    ((t - times[k]) / (times[k + 1] - times[k])).clamp(0.0, 1.0),
+                )
+            };
+            // Remember the cell only where the cached test above re-derives the same indices:
+            // a wrapped cell's east node is column 0, which `bj + 1 == nlon` covers.
+            b.valid = true;
+            b.i = i as u32;
+            b.j = j0 as u32;
+            b.k = k0 as u32;
+        }
+        let col = self.levels_pa.len() * NF;
+        let cell = [
+            i * a.nlon + j0,
+            i * a.nlon + j1,
+            (i + 1) * a.nlon + j0,
+            (i + 1) * a.nlon + j1,
+        ];
+        let wh = [
+            (1.0 - fy) * (1.0 - fx),
+            (1.0 - fy) * fx,
+            fy * (1.0 - fx),
+            fy * fx,
+        ];
+        let n2 = a.nlat * a.nlon;
+        let mut base = [0usize; 8];
+        let mut w = [0.0f64; 8];
+        for c in 0..4 {
+            base[c] = (k0 * n2 + cell[c]) * col;
+            base[c + 4] = (k1 * n2 + cell[c]) * col;
+            w[c] = wh[c] * (1.0 - ft);
+            w[c + 4] = wh[c] * ft;
+        }
+        Some(Corners {
+            base,
+            w,
+            cell,
+            wh,
+            ft,
+        })
+    }
+
+    /// The 8 columns of a location, each a slice of `levels` records (z, u, v, T): one range
+    /// check per column here, then one per level and column in the blends, and fixed-size
+    /// records the compiler can blend in vector registers.
+    #[inline(always)]
+    pub(super) fn columns_of<'a>(&'a self, c: &Corners) -> Option<[&'a [[f32; NF]]; 8]> {
+        let len = self.levels_pa.len() * NF;
+        let d = &self.data;
+        let col = |n: usize| Some(d.get(c.base[n]..c.base[n] + len)?.as_chunks::<NF>().0);
+        Some([
+            col(0)?,
+            col(1)?,
+            col(2)?,
+            col(3)?,
+            col(4)?,
+            col(5)?,
+            col(6)?,
+            col(7)?,
+        ])
+    }
+
+    /// The weighted geometric height at level `k` over the 8 columns (the first of
+    /// [`Self::mix4`]'s sums, alone: for the test of the level search).
+    #[cfg(test)]
+    pub(super) fn mix_z(cols: &[&[[f32; NF]]; 8], w: &[f64; 8], k: usize) -> f64 {
+        let mut s = 0.0;
+        for n in 0..8 {
+            s += w[n] * f64::from(cols[n].get(k).map_or(f32::NAN, |v| v[0]));
+        }
+        s
+    }
+
+    /// The weighted (z, u, v, T) at level `k` over the 8 columns (one cache line per column).
+    #[inline(always)]
+    fn mix4(cols: &[&[[f32; NF]]; 8], w: &[f64; 8], k: usize) -> [f64; 4] {
+        let mut s = [0.0f64; 4];
+        for n in 0..8 {
+            let Some(v) = cols[n].get(k) else {
+                return [f64::NAN; 4];
+            };
+            let wn = w[n];
+            for f in 0..NF {
+                s[f] += wn * f64::from(v[f]);
+            }
+        }
+        s
+    }
+
+    /// Below the lowest level (interpolated height `h0`): wind held, standard lapse rate,
+    /// barometric formula p = p₀ (T/T₀)^(g/(R L)) (USSA 1976 eq 33a with L = −6.5 K/km), down to
+    /// [`BELOW_LOWEST_MARGIN_M`] under the level.
+    #[inline(never)]
+    fn below_lowest(
+        &self,
+        cols: &[&[[f32; NF]]; 8],
+        w: &[f64; 8],
+        h0: f64,
+        alt_m: f64,
+        with_pressure: bool,
+    ) -> Result<CubeAir, OutOfCoverage> {
+        if alt_m < h0 - BELOW_LOWEST_MARGIN_M {
+            return Err(OutOfCoverage);
+        }
+        let [_, u, v, t0] = Self::mix4(cols, w, 0);
+        let t = t0 + LAPSE_BELOW_K_PER_M * (h0 - alt_m);
+        let p = if with_pressure {
+            self.levels_pa[0] * (t / t0).powf(G0 / (R_AIR * LAPSE_BELOW_K_PER_M))
+        } else {
+            f64::NAN
+        };
+        Ok(CubeAir {
+            u_mps: u,
+            v_mps: v,
+            temperature_k: t,
+            pressure_pa: p,
+        })
+    }
+
+    /// The air at (Unix time, lat, lon, geometric altitude m MSL).
+    #[inline]
+    pub fn air_at(&self, t: f64, lat: f64, lon: f64, alt_m: f64) -> Result<CubeAir, OutOfCoverage> {
+        let needs = Needs {
+            pressure: true,
+            surface: false,
+        };
+        Ok(self
+            .sample_at(&mut Bracket::default(), t, lat, lon, alt_m, needs)?
+            .0)
+    }
+
+    /// The air at a point and, when `needs.surface`, the surface under it, from one location of
+    /// the point shared by both and remembered in the member's `bracket` (see [`Bracket`]).
+    /// Without `needs.pressure` the pressure is `NaN` and no `exp` is taken (paper IV: ln p is
+    /// linear in height; p is only needed where the density or a flight level is used).
+    #[inline]
+    pub fn sample_at(
+        &self,
+        bracket: &mut Bracket,
+        t: f64,
+        lat: f64,
+        lon: f64,
+        alt_m: f64,
+        needs: Needs,
+    ) -> Result<(CubeAir, Option<CubeSurface>), OutOfCoverage> {
+        if !alt_m.is_finite() {
+            return Err(OutOfCoverage);
+        }
+        let c = self.locate_in(bracket, t, lat, lon).ok_or(OutOfCoverage)?;
+        let air = self.air_in(bracket, &c, alt_m, needs.pressure)?;
+        let surface = needs.surface.then(|| self.surface_in(&c, t));
+        Ok((air, surface))
+    }
+
+    /// The vertical part of [`Self::sample_at`] at a located point.
+    #[inline(always)]
+    fn air_in(
+        &self,
+        bracket: &mut Bracket,
+        c: &Corners,
+        alt_m: f64,
+        with_pressure: bool,
+    ) -> Result<CubeAir, OutOfCoverage> {
+        let cols = self.columns_of(c).ok_or(OutOfCoverage)?;
+        let w = &c.w;
+        let nlev = self.levels_pa.len();
+        // Start from the member's last bracket (or, for a fresh one, the table's guess) and walk
+        // to the pair h(lo) ≤ alt ≤ h(lo + 1): the interpolated heights increase with level
+        // (checked on load), so this finds the same pair as a full search; a member moves a
+        // few hundred metres between evaluations, so the pair is usually the last one and the
+        // two blends of (z, u, v, T) are all the work.
+        let start = if let Some(level) = bracket.level {
+            level
+        } else {
+            let bin = ((alt_m - GUESS_BASE_M) / GUESS_BIN_M).max(0.0) as usize;
+            self.guess
+                .get(bin)
+                .or(self.guess.last())
+                .copied()
+                .unwrap_or(0)
+        };
+        let mut lo = usize::from(start).min(nlev - 2);
+        let mut a = Self::mix4(&cols, w, lo);
+        while a[0] > alt_m {
+            if lo == 0 {
+                bracket.level = Some(0);
+                return self.below_lowest(&cols, w, a[0], alt_m, with_pressure);
+            }
+            lo -= 1;
+            a = Self::mix4(&cols, w, lo);
+        }
+        let mut b = Self::mix4(&cols, w, lo + 1);
+        while alt_m > b[0] {
+            if lo + 2 >= nlev {
+                // Above the top level.
+                return Err(OutOfCoverage);
+            }
+            lo += 1;
+            a = b;
+            b = Self::mix4(&cols, w, lo + 1);
+        }
+        bracket.level = Some(lo as u8);
+        let hi = lo + 1;
+        let f = (alt_m - a[0]) / (b[0] - a[0]);
+        let pressure_pa = if with_pressure {
+            (self.ln_p[lo] + f * (self.ln_p[hi] - self.ln_p[lo])).exp()
+        } else {
+            f64::NAN
+        };
+        Ok(CubeAir {
+            u_mps: a[1] + f * (b[1] - a[1]),
+            v_mps: a[2] + f * (b[2] - a[2]),
+            temperature_k: a[3] + f * (b[3] - a[3]),
+            pressure_pa,
+        })
+    }
+
+    /// Terrain height (geometric m MSL), albedo (fraction) and ground temperature (K) at
+    /// (time, lat, lon): bilinear in space; the surface fields linear in time between their own
+    /// valid times and held at the nearest one outside them (they change slowly; GFS albedo is a
+    /// 6-hour mean).
+    pub fn surface_at(&self, t: f64, lat: f64, lon: f64) -> Result<CubeSurface, OutOfCoverage> {
+        let c = self.locate(t, lat, lon).ok_or(OutOfCoverage)?;
+        Ok(self.surface_in(&c, t))
+    }
+
+    /// The surface at a located point.
+    #[inline]
+    fn surface_in(&self, c: &Corners, t: f64) -> CubeSurface {
+        let _ = c.ft;
+        let bilinear = |v: &[f32], offset: usize| -> f64 {
+            let mut s = 0.0;
+            for n in 0..4 {
+                s += c.wh[n] * f64::from(v.get(offset + c.cell[n]).copied().unwrap_or(f32::NAN));
+            }
+            s
+        };
+        let n2 = self.axes.nlat * self.axes.nlon;
+        let series = |s: &SurfaceSeries| -> f64 {
+            let times = &s.times_unix_s;
+            let nt = times.len();
+            if nt == 1 || t <= times[0] {
+                return bilinear(&s.values, 0);
+            }
+            if t >= times[nt - 1] {
+                return bilinear(&s.values, (nt - 1) * n2);
+            }
+            let k = times
+                .partition_point(|&x| x <= t)
+                .saturating_sub(1)
+                .min(nt - 2);
+            let f = (t - times[k]) / (times[k + 1] - times[k]);
+            let a = bilinear(&s.values, k * n2);
+            a + f * (bilinear(&s.values, (k + 1) * n2) - a)
+        };
+        (
+            bilinear(&self.terrain_m, 0),
+            self.albedo.as_ref().map(series),
+            self.ground_temperature.as_ref().map(series),
+        )
+    }
+}
