@@ -92,7 +92,15 @@ pub fn load_weather_for_launches(
             );
             // Later launches of a window: the same reach, later in time.
             crop.time_end_unix_s += launch_span_s.max(0.0);
-            Box::new(crate::weather::grib::load_gfs(&paths, Some(&crop), None)?)
+            // Several NWP members chosen: an ensemble weather whose members the Monte Carlo
+            // members fly in turn (issue 14); otherwise the deterministic cube as before.
+            crate::weather::grib::load_gfs_ensemble(
+                &paths,
+                Some(&crop),
+                None,
+                &plan.uncertainty.nwp_members,
+                &plan.path.display().to_string(),
+            )?
         }
     })
 }
@@ -366,6 +374,13 @@ pub struct Summary {
     pub regulation: crate::regulation::Regulation,
     pub profile: String,
     pub weather: WeatherInfo,
+    /// The NWP ensemble members flown (perturbation numbers, in assignment order: member i flew
+    /// `nwp_members[i mod M]`); absent for deterministic weather.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub nwp_members: Option<Vec<u32>>,
+    /// Per NWP member: zone probabilities, landing centroids, forecast vs model spread.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub nwp_breakdown: Option<crate::ensemble::nwp::NwpBreakdown>,
     pub inputs: Inputs,
     pub note: String,
     pub version: String,
@@ -510,6 +525,7 @@ impl<'a> Prepared<'a> {
             tally,
             ends,
             sample_paths,
+            nwp,
             ..
         } = digest;
         let summary = summarize(
@@ -517,6 +533,7 @@ impl<'a> Prepared<'a> {
             self.weather,
             zones,
             &tally,
+            &nwp,
             &ends,
             nominal.as_ref().map(|n| &n.0),
             self.seed,
@@ -700,6 +717,7 @@ fn summarize(
     weather: &dyn Weather,
     zones: &ZoneSet,
     tally: &Tally,
+    nwp: &[(u32, Tally)],
     ends: &[MemberEnd],
     nominal: Option<&FlightResult>,
     seed: u64,
@@ -751,6 +769,19 @@ fn summarize(
         None
     };
     let info = weather.info();
+    let nwp_breakdown = if nwp.is_empty() {
+        None
+    } else {
+        let ids: Vec<String> = zones.zones.iter().map(|z| z.id.clone()).collect();
+        Some(crate::ensemble::nwp::breakdown(
+            nwp, ends, &ids, confidence,
+        )?)
+    };
+    let nwp_members = (!nwp.is_empty()).then(|| {
+        let all = weather.nwp_members();
+        let flown = (tally.members as usize).min(all.len());
+        all[..flown].to_vec()
+    });
     Ok(Summary {
         decision: decided.decision,
         warning: info.synthetic.then(|| SYNTHETIC_WARNING.to_string()),
@@ -784,6 +815,8 @@ fn summarize(
             weather: info.files.clone(),
         },
         weather: info,
+        nwp_members,
+        nwp_breakdown,
         note: INTERVAL_NOTE.to_string(),
         version: crate::VERSION.to_string(),
     })

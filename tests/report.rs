@@ -752,6 +752,7 @@ fn streamed_member_files_are_the_whole_data_files() {
                 entries: Vec::new(),
                 landed_in: vec![l.member as usize % 2],
                 path: None,
+                nwp_member: None,
             })
             .collect();
         let zone_ids = vec!["A, quoted".to_string(), "B".to_string()];

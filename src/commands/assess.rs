@@ -159,7 +159,12 @@ pub fn assess(opts: &AssessOptions, show_progress: bool) -> Result<AssessRun> {
     );
     // members.csv, landings.geojson and paths.kml's placemarks are written as members finish.
     let zone_ids = zones.zones.iter().map(|z| z.id.clone()).collect();
-    let mut files = MemberFiles::create(&out, zone_ids, plan.flight.profile)?;
+    let mut files = MemberFiles::create_for(
+        &out,
+        zone_ids,
+        plan.flight.profile,
+        !weather.nwp_members().is_empty(),
+    )?;
     let a = assess::assess_streamed(
         &plan,
         weather.as_ref(),

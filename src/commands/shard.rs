@@ -23,7 +23,7 @@ use crate::error::{Error, Result};
 use crate::flight::PathPoint;
 use crate::geofence::{ZoneIndex, ZoneSet};
 use crate::outcome::{FlightStatus, ZoneEntry};
-use crate::report::tables::{MEMBER_COLUMNS, members_csv};
+use crate::report::tables::{MEMBER_COLUMNS, NWP_MEMBER_COLUMN, members_csv};
 use crate::report::{FileHash, OutputDir};
 
 /// The description file of a shard's folder.
@@ -330,6 +330,9 @@ struct Rebuild<'a> {
     seed: u64,
     launch: crate::ensemble::LaunchSite,
     profile: crate::plan::Profile,
+    /// The weather's NWP members ([`crate::weather::Weather::nwp_members`]; empty when
+    /// deterministic): `members.csv` then ends with the `nwp_member` column.
+    nwp_members: Vec<u32>,
 }
 
 /// The rows of a shard's `members.csv` back to outcomes (paths added later).
@@ -339,7 +342,13 @@ fn read_members(file: &Path, rb: &Rebuild) -> Result<Vec<MemberOutcome>> {
     let Some((_, header)) = records.next() else {
         return Err(Error::input(file.display(), "line 1", "empty file"));
     };
-    if header != MEMBER_COLUMNS {
+    let nwp = !rb.nwp_members.is_empty();
+    let columns: Vec<&str> = MEMBER_COLUMNS
+        .iter()
+        .copied()
+        .chain(nwp.then_some(NWP_MEMBER_COLUMN))
+        .collect();
+    if header != columns {
         return Err(Error::input(
             file.display(),
             "line 1",
@@ -353,11 +362,11 @@ fn read_members(file: &Path, rb: &Rebuild) -> Result<Vec<MemberOutcome>> {
     for (line, f) in records {
         let place = format!("line {line}");
         let err = |why: String| Error::input(file.display(), place.clone(), why);
-        if f.len() != MEMBER_COLUMNS.len() {
+        if f.len() != columns.len() {
             return Err(err(format!(
                 "{} fields, expected {}",
                 f.len(),
-                MEMBER_COLUMNS.len()
+                columns.len()
             )));
         }
         let g = |i: usize| f.get(i).map(String::as_str).unwrap_or("");
@@ -428,6 +437,17 @@ fn read_members(file: &Path, rb: &Rebuild) -> Result<Vec<MemberOutcome>> {
                 .alt_m
                 .map_or(f64::NAN, |a| crate::report::tables::round_to(a, 2)),
         );
+        let nwp_member = crate::ensemble::nwp_member_of(&rb.nwp_members, member);
+        if let Some(n) = nwp_member {
+            let printed = g(MEMBER_COLUMNS.len());
+            if printed != n.to_string() {
+                return Err(err(format!(
+                    "{NWP_MEMBER_COLUMN} is `{printed}` but member {member} flies NWP member {n} \
+                     of the weather's {} (i mod M): the shard was run on other weather",
+                    rb.nwp_members.len()
+                )));
+            }
+        }
         out.push(MemberOutcome {
             member,
             draw,
@@ -438,6 +458,7 @@ fn read_members(file: &Path, rb: &Rebuild) -> Result<Vec<MemberOutcome>> {
             entries,
             landed_in,
             path: (member < SAMPLE_PATHS).then(Vec::new),
+            nwp_member,
         });
     }
     Ok(out)
@@ -697,6 +718,7 @@ pub fn merge(
         seed: first.seed,
         launch: crate::assess::launch_site(&plan),
         profile: plan.flight.profile,
+        nwp_members: weather.nwp_members(),
     };
     let bar = progress_bar(shards.len() as u64, show_progress, "shards");
     let mut outcomes: Vec<MemberOutcome> = Vec::with_capacity(first.total_members as usize);
@@ -730,10 +752,11 @@ pub fn merge(
     let index = ZoneIndex::new(&zones);
     let prepared = Prepared::new(&plan, weather.as_ref(), &index, first.seed)?;
     // The merged members go through the same streamed writers as a single run's.
-    let mut files = crate::report::stream::MemberFiles::create(
+    let mut files = crate::report::stream::MemberFiles::create_for(
         &out_dir,
         zones.zones.iter().map(|z| z.id.clone()).collect(),
         plan.flight.profile,
+        !weather.nwp_members().is_empty(),
     )?;
     for o in &outcomes {
         files.push(o)?;

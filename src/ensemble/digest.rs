@@ -64,7 +64,7 @@ impl Tally {
     }
 }
 
-/// One member as the summary and the report's pages need it (48 bytes): where and when it ended,
+/// One member as the summary and the report's pages need it (56 bytes): where and when it ended,
 /// how, its launch time and its burst altitude (NaN when it did not burst). Values are the
 /// outcome's, already rounded to what `members.csv` prints.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -77,6 +77,8 @@ pub struct MemberEnd {
     pub end_lon_deg: f64,
     /// m MSL; NaN when the member did not burst.
     pub burst_alt_m: f64,
+    /// The NWP ensemble member flown (perturbation number), when the weather holds several.
+    pub nwp_member: Option<u32>,
 }
 
 impl MemberEnd {
@@ -89,6 +91,7 @@ impl MemberEnd {
             end_lat_deg: o.end.lat_deg,
             end_lon_deg: o.end.lon_deg,
             burst_alt_m: o.burst.map_or(f64::NAN, |b| b.alt_m),
+            nwp_member: o.nwp_member,
         }
     }
 
@@ -113,6 +116,10 @@ pub struct Digest {
     pub tally: Tally,
     pub ends: Vec<MemberEnd>,
     pub sample_paths: Vec<SamplePath>,
+    /// Per NWP ensemble member flown (in order of first appearance, which is the assignment
+    /// order `i mod M` when members come in member order): its counts. Empty for deterministic
+    /// weather.
+    pub nwp: Vec<(u32, Tally)>,
 }
 
 impl Digest {
@@ -123,12 +130,23 @@ impl Digest {
             kinds,
             ends: Vec::new(),
             sample_paths: Vec::new(),
+            nwp: Vec::new(),
         }
     }
 
     /// Count one outcome and keep its [`MemberEnd`] (and its path, if it has one).
     pub fn add(&mut self, o: &MemberOutcome) {
         self.tally.add(o, &self.kinds);
+        if let Some(n) = o.nwp_member {
+            let i = match self.nwp.iter().position(|(m, _)| *m == n) {
+                Some(i) => i,
+                None => {
+                    self.nwp.push((n, Tally::new(self.kinds.len())));
+                    self.nwp.len() - 1
+                }
+            };
+            self.nwp[i].1.add(o, &self.kinds);
+        }
         self.ends.push(MemberEnd::of(o));
         if let Some(p) = &o.path {
             self.sample_paths.push(SamplePath {

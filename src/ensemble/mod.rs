@@ -6,6 +6,7 @@
 
 pub mod digest;
 pub mod draws;
+pub mod nwp;
 pub mod wind;
 
 use rayon::prelude::*;
@@ -99,6 +100,8 @@ pub struct MemberOutcome {
     pub landed_in: Vec<usize>,
     /// The decimated path for members below `keep_paths_below`.
     pub path: Option<Vec<PathPoint>>,
+    /// The NWP ensemble member (perturbation number) flown, when the weather holds several.
+    pub nwp_member: Option<u32>,
 }
 
 /// The launch point of a member: `None` when the weather does not cover it.
@@ -185,11 +188,40 @@ pub fn run_member(spec: &EnsembleSpec, member: u64) -> MemberOutcome {
     o
 }
 
+/// The NWP member Monte Carlo member `member` flies (`i mod M`, [`Weather::nwp_members`]):
+/// its perturbation number, `None` for deterministic weather.
+pub fn nwp_member_of(nwp_members: &[u32], member: u64) -> Option<u32> {
+    (!nwp_members.is_empty()).then(|| nwp_members[(member % nwp_members.len() as u64) as usize])
+}
+
 fn run_member_exact(spec: &EnsembleSpec, member: u64) -> MemberOutcome {
+    // On NWP ensemble weather the member flies its NWP member's cube (i mod M), and the paper's
+    // per-column wind error is scaled to the part the NWP members do not carry
+    // (`uncertainty.nwp_wind_scale`, docs/weather.md); deterministic weather is untouched.
+    let (nwp_member, member_spec);
+    let spec = match spec.weather.member_weather(member) {
+        Some(w) => {
+            nwp_member = nwp_member_of(&spec.weather.nwp_members(), member);
+            member_spec = EnsembleSpec {
+                weather: w,
+                ..*spec
+            };
+            &member_spec
+        }
+        None => {
+            nwp_member = None;
+            spec
+        }
+    };
     let draw = MemberDraw::draw(spec.uncertainty, spec.seed, member);
     let u = spec.uncertainty;
+    let wind_scale = if nwp_member.is_some() {
+        u.nwp_wind_scale
+    } else {
+        1.0
+    };
     let (sd_dir, sd_speed) = if u.enabled {
-        (u.wind_direction_deg, u.wind_speed)
+        (u.wind_direction_deg * wind_scale, u.wind_speed * wind_scale)
     } else {
         (0.0, 0.0)
     };
@@ -229,6 +261,7 @@ fn run_member_exact(spec: &EnsembleSpec, member: u64) -> MemberOutcome {
             entries,
             landed_in,
             path: keep.then(Vec::new),
+            nwp_member,
         };
     };
     if r.status == FlightStatus::Landed {
@@ -248,6 +281,7 @@ fn run_member_exact(spec: &EnsembleSpec, member: u64) -> MemberOutcome {
         entries,
         landed_in,
         path: keep.then_some(path),
+        nwp_member,
     }
 }
 

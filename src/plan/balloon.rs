@@ -1,4 +1,4 @@
-//! `[balloon]` and `[[payload.packages]]` validation.
+//! `[balloon]`, `[[payload.packages]]` and `uncertainty.nwp_members` validation.
 
 use super::*;
 use crate::error::Result;
@@ -109,4 +109,48 @@ pub(super) fn parse_balloon(v: &Validator, b: RawBalloon) -> Result<BalloonSecti
         lift,
         drag,
     })
+}
+
+/// `uncertainty.nwp_members`: `"all"`, `"none"` or a list of distinct perturbation numbers
+/// 0..=255 (GRIB2 template 4.1 octet 36 holds one byte).
+pub(super) fn parse_nwp_members(v: &Validator, x: Option<toml::Value>) -> Result<NwpMembers> {
+    const KEY: &str = "uncertainty.nwp_members";
+    let list = match x {
+        None => return Ok(NwpMembers::All),
+        Some(toml::Value::String(s)) if s == "all" => return Ok(NwpMembers::All),
+        Some(toml::Value::String(s)) if s == "none" => return Ok(NwpMembers::None),
+        Some(toml::Value::Array(a)) => a,
+        Some(other) => {
+            return Err(v.err(
+                KEY,
+                format!("{other} is not a member choice: use \"all\", \"none\" or a list of perturbation numbers, e.g. [0, 1, 2]"),
+            ));
+        }
+    };
+    if list.is_empty() {
+        return Err(v.err(
+            KEY,
+            "an empty list: give perturbation numbers, or \"none\" for the control only",
+        ));
+    }
+    let mut out: Vec<u32> = Vec::with_capacity(list.len());
+    for (i, x) in list.iter().enumerate() {
+        let n = match x.as_integer() {
+            Some(n) if (0..=255).contains(&n) => n as u32,
+            _ => {
+                return Err(v.err(
+                    &format!("{KEY}[{i}]"),
+                    format!("{x} is not a perturbation number (an integer 0..255)"),
+                ));
+            }
+        };
+        if out.contains(&n) {
+            return Err(v.err(
+                &format!("{KEY}[{i}]"),
+                format!("member {n} is listed twice"),
+            ));
+        }
+        out.push(n);
+    }
+    Ok(NwpMembers::List(out))
 }

@@ -160,6 +160,30 @@ pub struct Uncertainty {
     pub ascent_rate: f64,
     pub burst_altitude: f64,
     pub descent_rate: f64,
+    /// Which NWP ensemble members fly when the weather holds several (`nwp_members`).
+    pub nwp_members: NwpMembers,
+    /// Factor on `wind_direction_deg` and `wind_speed` when NWP members are flown (the members
+    /// carry the forecast's own error, the paper's per-column field only the part they miss:
+    /// docs/weather.md "NWP ensembles"). `nwp_wind_scale` in the plan.
+    pub nwp_wind_scale: f64,
+}
+
+/// Default [`Uncertainty::nwp_wind_scale`]: √½, the paper's per-column wind error variance
+/// halved, on the assumption that the NWP members carry half of the wind-error variance
+/// (docs/weather.md "How the two spreads combine").
+pub const DEFAULT_NWP_WIND_SCALE: f64 = std::f64::consts::FRAC_1_SQRT_2;
+
+/// `[uncertainty] nwp_members`: which NWP ensemble members a flight flies on.
+#[derive(Clone, Debug, PartialEq, Eq, Default)]
+pub enum NwpMembers {
+    /// Every member the weather files hold (the default).
+    #[default]
+    All,
+    /// The control only (perturbation number 0), flown like a deterministic run; refused when
+    /// the files hold no control.
+    None,
+    /// These perturbation numbers, in this order (no repeats).
+    List(Vec<u32>),
 }
 
 impl Default for Uncertainty {
@@ -178,6 +202,8 @@ impl Default for Uncertainty {
             ascent_rate: 0.05,
             burst_altitude: 0.05,
             descent_rate: 0.05,
+            nwp_members: NwpMembers::All,
+            nwp_wind_scale: DEFAULT_NWP_WIND_SCALE,
         }
     }
 }
@@ -385,6 +411,8 @@ struct RawUncertainty {
     ascent_rate: Option<f64>,
     burst_altitude: Option<f64>,
     descent_rate: Option<f64>,
+    nwp_members: Option<toml::Value>,
+    nwp_wind_scale: Option<f64>,
 }
 
 #[derive(Deserialize, Default)]

@@ -7,7 +7,7 @@ use chrono::{DateTime, Utc};
 use crate::error::{Error, Result};
 use crate::physics::calibration::Calibration;
 
-use super::balloon::{parse_balloon, parse_packages};
+use super::balloon::{parse_balloon, parse_nwp_members, parse_packages};
 use super::*;
 
 impl FlightPlan {
@@ -354,6 +354,11 @@ impl FlightPlan {
                 d.descent_rate,
                 0.5,
             )?,
+            nwp_members: parse_nwp_members(&v, u.nwp_members)?,
+            nwp_wind_scale: match u.nwp_wind_scale {
+                Some(x) => v.range("uncertainty.nwp_wind_scale", x, 0.0, 1.0)?,
+                None => DEFAULT_NWP_WIND_SCALE,
+            },
         };
 
         let thermal_enabled = raw.thermal.enabled.unwrap_or(true);

@@ -16,7 +16,7 @@ use crate::report::OutputDir;
 use crate::report::geojson::{LANDINGS_HEAD, LANDINGS_TAIL, landing_feature};
 use crate::report::kml::{PATHS_KML_TAIL, landing_placemark, paths_kml_head};
 use crate::report::model::{LandingPoint, ReportData};
-use crate::report::tables::{member_rows, members_csv_header};
+use crate::report::tables::{member_rows, members_csv_header_for};
 use crate::report::write::{LANDINGS_GEOJSON, PATHS_KML};
 
 /// `members.csv`'s file name.
@@ -94,11 +94,22 @@ impl MemberFiles {
         zone_ids: Vec<String>,
         profile: Profile,
     ) -> crate::Result<MemberFiles> {
+        MemberFiles::create_for(dir, zone_ids, profile, false)
+    }
+
+    /// [`MemberFiles::create`], with `members.csv`'s `nwp_member` column when `nwp` (NWP
+    /// ensemble members are flown).
+    pub fn create_for(
+        dir: &OutputDir,
+        zone_ids: Vec<String>,
+        profile: Profile,
+        nwp: bool,
+    ) -> crate::Result<MemberFiles> {
         let d = dir.path();
         Ok(MemberFiles {
             zone_ids,
             profile,
-            members: Stream::create(d, MEMBERS_CSV, &members_csv_header())?,
+            members: Stream::create(d, MEMBERS_CSV, &members_csv_header_for(nwp))?,
             landings: Stream::create(d, LANDINGS_GEOJSON, LANDINGS_HEAD)?,
             placemarks: Stream::create(d, KML_PART, "")?,
             landings_written: 0,

@@ -177,17 +177,33 @@ pub const MEMBER_COLUMNS: [&str; 23] = [
     "descent_rate_factor",
 ];
 
+/// The column `members.csv` adds after [`MEMBER_COLUMNS`] when NWP ensemble members are flown:
+/// the member's NWP perturbation number (absent for deterministic weather, so those files are
+/// unchanged).
+pub const NWP_MEMBER_COLUMN: &str = "nwp_member";
+
 /// `members.csv`: one row per member in member order; zone ids joined with `;`; the draw
-/// columns of the other profile empty ([`draw_fields`]).
+/// columns of the other profile empty ([`draw_fields`]); [`NWP_MEMBER_COLUMN`] last when the
+/// outcomes flew NWP members.
 pub fn members_csv(outcomes: &[MemberOutcome], zone_ids: &[String], profile: Profile) -> String {
-    let mut out = members_csv_header();
+    let nwp = outcomes.first().is_some_and(|o| o.nwp_member.is_some());
+    let mut out = members_csv_header_for(nwp);
     member_rows(outcomes, zone_ids, profile, &mut out);
     out
 }
 
 /// The header line of `members.csv`.
 pub fn members_csv_header() -> String {
+    members_csv_header_for(false)
+}
+
+/// The header line of `members.csv`, with [`NWP_MEMBER_COLUMN`] when `nwp`.
+pub fn members_csv_header_for(nwp: bool) -> String {
     let mut out = MEMBER_COLUMNS.join(",");
+    if nwp {
+        out.push(',');
+        out.push_str(NWP_MEMBER_COLUMN);
+    }
     out.push('\n');
     out
 }
@@ -252,6 +268,10 @@ pub fn member_rows(
             descent,
         ];
         out.push_str(&row.join(","));
+        if let Some(n) = o.nwp_member {
+            out.push(',');
+            out.push_str(&n.to_string());
+        }
         out.push('\n');
     }
 }

@@ -173,4 +173,18 @@ pub trait Weather: Send + Sync {
 
     /// Provenance and coverage.
     fn info(&self) -> WeatherInfo;
+
+    /// The NWP ensemble members this weather flies, as GRIB2 perturbation numbers in the order
+    /// Monte Carlo members are assigned to them: member `i` flies `nwp_members()[i mod M]`
+    /// ([`Weather::member_weather`]). Empty for deterministic weather.
+    fn nwp_members(&self) -> Vec<u32> {
+        Vec::new()
+    }
+
+    /// The weather Monte Carlo member `member` flies on: `None` for this weather itself (every
+    /// deterministic source); an NWP ensemble returns its member `member mod M`.
+    fn member_weather(&self, member: u64) -> Option<&dyn Weather> {
+        let _ = member;
+        None
+    }
 }

@@ -27,6 +27,8 @@
 //!
 //! Outside the cube's box or time interval every query is `Err(OutOfCoverage)`, never clamped.
 
+use std::sync::Arc;
+
 use super::Coverage;
 
 mod kernel;
@@ -112,11 +114,13 @@ pub type CubeSurface = (f64, Option<f64>, Option<f64>);
 #[derive(Clone, Debug)]
 pub struct Cube {
     axes: CubeAxes,
-    times_unix_s: Vec<f64>,
-    levels_pa: Vec<f64>,
-    ln_p: Vec<f64>,
+    // The grid description (valid times, levels, terrain) is shared between the members of an
+    // NWP ensemble ([`Cube::share_grid`]): only `data` is per member.
+    times_unix_s: Arc<[f64]>,
+    levels_pa: Arc<[f64]>,
+    ln_p: Arc<[f64]>,
     data: Vec<f32>,
-    terrain_m: Vec<f32>,
+    terrain_m: Arc<[f32]>,
     albedo: Option<SurfaceSeries>,
     ground_temperature: Option<SurfaceSeries>,
     /// First guess of the lower bracketing level per altitude bin of [`GUESS_BIN_M`] from
@@ -217,7 +221,7 @@ impl Cube {
         if nlev > 255 {
             return Err(format!("{nlev} isobaric levels: at most 255 are supported"));
         }
-        let ln_p = levels_pa.iter().map(|p| p.ln()).collect();
+        let ln_p: Arc<[f64]> = levels_pa.iter().map(|p| p.ln()).collect();
         let mut mean_z = vec![0.0f64; nlev];
         for col in data.chunks_exact(nlev * NF) {
             for (k, m) in mean_z.iter_mut().enumerate() {
@@ -237,11 +241,11 @@ impl Cube {
             .collect();
         Ok(Cube {
             axes,
-            times_unix_s,
-            levels_pa,
+            times_unix_s: times_unix_s.into(),
+            levels_pa: levels_pa.into(),
             ln_p,
             data,
-            terrain_m,
+            terrain_m: terrain_m.into(),
             albedo,
             ground_temperature,
             guess,
@@ -267,6 +271,35 @@ impl Cube {
 
     pub fn has_ground_temperature(&self) -> bool {
         self.ground_temperature.is_some()
+    }
+
+    /// Share `other`'s grid description (valid times, levels, terrain) when it equals this
+    /// cube's, so that the members of an NWP ensemble hold one copy of it and their own fields
+    /// only. Returns whether it did; a cube on another grid keeps its own.
+    pub fn share_grid(&mut self, other: &Cube) -> bool {
+        let same = self.axes == other.axes
+            && self.times_unix_s == other.times_unix_s
+            && self.levels_pa == other.levels_pa
+            && self.terrain_m == other.terrain_m;
+        if same {
+            self.times_unix_s = Arc::clone(&other.times_unix_s);
+            self.levels_pa = Arc::clone(&other.levels_pa);
+            self.ln_p = Arc::clone(&other.ln_p);
+            self.terrain_m = Arc::clone(&other.terrain_m);
+        }
+        same
+    }
+
+    /// Whether this cube holds the same grid description allocation as `other` (after
+    /// [`Cube::share_grid`]).
+    pub fn shares_grid_with(&self, other: &Cube) -> bool {
+        Arc::ptr_eq(&self.times_unix_s, &other.times_unix_s)
+            && Arc::ptr_eq(&self.terrain_m, &other.terrain_m)
+    }
+
+    /// Bytes of this member's own fields (`data` only: the grid may be shared).
+    pub fn field_bytes(&self) -> usize {
+        4 * self.data.len()
     }
 
     /// Memory held by the cube's arrays, bytes.

@@ -44,6 +44,7 @@ use crate::weather::{
 };
 
 mod assemble;
+mod ensemble;
 mod grid;
 mod info;
 mod product;
@@ -51,6 +52,7 @@ mod scan;
 mod structure;
 mod unpack;
 use assemble::*;
+pub use ensemble::{NwpEnsemble, load_gfs_ensemble};
 use grid::*;
 pub use info::weather_info;
 pub use product::EnsembleMember;
@@ -246,9 +248,20 @@ pub fn load_gfs_members(
 ) -> Result<Vec<(Option<EnsembleMember>, GfsWeather)>> {
     let scans = scan_all(paths)?;
     let members = members_of(&scans)?;
+    build_members(&scans, members, crop, run)
+}
+
+/// Build the cubes of `members` (checked to share one grid, levels and valid times; the grid
+/// description is then held once, [`Cube::share_grid`]).
+fn build_members(
+    scans: &[FileScan],
+    members: Vec<Option<EnsembleMember>>,
+    crop: Option<&CropRegion>,
+    run: Option<DateTime<Utc>>,
+) -> Result<Vec<(Option<EnsembleMember>, GfsWeather)>> {
     let mut out: Vec<(Option<EnsembleMember>, GfsWeather)> = Vec::with_capacity(members.len());
     for m in members {
-        let w = build(&scans, m, crop, run)?;
+        let mut w = build(scans, m, crop, run)?;
         if let Some((m0, w0)) = out.first() {
             let (a, b) = (w0.cube(), w.cube());
             let what = if a.axes() != b.axes() {
@@ -275,6 +288,10 @@ pub fn load_gfs_members(
                     ),
                 ));
             }
+        }
+        if let Some((_, w0)) = out.first() {
+            // Same axes, levels and times (checked above); the terrain too in GEFS files.
+            w.cube.share_grid(&w0.cube);
         }
         out.push((m, w));
     }
