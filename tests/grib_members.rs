@@ -195,6 +195,19 @@ fn several_members_are_not_silently_flown_as_one() {
         info.contains("NWP ensemble members (2): 0 (control), 1"),
         "{info}"
     );
+    // Usable for a flight: as an NWP ensemble, member i on NWP member i mod 2.
+    assert!(!info.contains("NOT USABLE FOR A FLIGHT"), "{info}");
+    assert!(info.contains("NWP member i mod 2"), "{info}");
+    // A member missing a forecast hour makes the set unusable, and `weather info` says so.
+    let mut short = files.clone();
+    short.push(write(
+        dir.path(),
+        "gep02",
+        Some(member(2, 3)),
+        &HOURS[..2],
+        (3.0, 0.0),
+    ));
+    let info = weather_info(&short).unwrap();
     assert!(info.contains("NOT USABLE FOR A FLIGHT"), "{info}");
 }
 

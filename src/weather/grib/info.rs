@@ -119,15 +119,46 @@ pub fn weather_info(paths: &[PathBuf]) -> Result<String> {
     }
     let assembled = members.and_then(|ms| match ms.as_slice() {
         [] | [_] => assemble(&scans, None, ms.first().copied().flatten()),
-        many => Err(Error::input(
-            files_label(&scans),
-            "ensemble members",
-            format!(
-                "{} NWP ensemble members: flying on several NWP members is not supported yet; \
-                 give the files of one member",
+        many => {
+            // Every member must assemble on its own; the first one's grid, levels and times are
+            // shown (the load refuses members that differ from it).
+            let _ = writeln!(
+                out,
+                "a flight flies Monte Carlo member i on NWP member i mod {} ([uncertainty] \
+                 nwp_members chooses; docs/weather.md \"NWP ensembles\")",
                 many.len()
-            ),
-        )),
+            );
+            let mut first: Option<(Option<super::EnsembleMember>, Assembly)> = None;
+            for m in many {
+                let a = assemble(&scans, None, *m)?;
+                if let Some((m0, a0)) = &first {
+                    let name = |m: &Option<super::EnsembleMember>| {
+                        m.map_or_else(String::new, |m| m.describe())
+                    };
+                    let what = if a.grid.describe() != a0.grid.describe() {
+                        Some("grid")
+                    } else if a.levels != a0.levels {
+                        Some("isobaric levels")
+                    } else if a.times != a0.times {
+                        Some("valid times")
+                    } else {
+                        None
+                    };
+                    if let Some(what) = what {
+                        return Err(Error::input(
+                            files_label(&scans),
+                            format!("ensemble {}", name(m)),
+                            format!("its {what} differ from those of {}", name(m0)),
+                        ));
+                    }
+                } else {
+                    first = Some((*m, a));
+                }
+            }
+            first
+                .map(|f| f.1)
+                .ok_or_else(|| Error::Internal("no member".into()))
+        }
     });
     match assembled {
         Err(e) => {

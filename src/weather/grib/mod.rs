@@ -212,9 +212,9 @@ impl GfsWeather {
 /// `run` chooses the run when the files hold several. Errors name the file and message.
 ///
 /// Files of one member of an NWP ensemble (GEFS, product template 4.1) load like a deterministic
-/// run. Files of several members are refused here, naming the members: flying on NWP members
-/// needs [`load_gfs_members`], one cube per member, and the ensemble runner does not fly on
-/// them yet, so silently taking one member would hide the forecast's own spread.
+/// run. Files of several members are refused here, naming the members: one cube cannot hold
+/// them, and silently taking one would hide the forecast's own spread; a flight loads them with
+/// [`load_gfs_ensemble`], which flies Monte Carlo member i on NWP member i mod M.
 pub fn load_gfs(
     paths: &[PathBuf],
     crop: Option<&CropRegion>,
@@ -228,8 +228,8 @@ pub fn load_gfs(
             files_label(&scans),
             "ensemble members",
             format!(
-                "the files hold {} members of an NWP ensemble ({}); flying on several NWP members \
-                 is not supported yet: give the files of one member",
+                "the files hold {} members of an NWP ensemble ({}): one cube holds one member; \
+                 load an ensemble with load_gfs_ensemble (what `assess` does)",
                 many.len(),
                 list_members(many)
             ),
