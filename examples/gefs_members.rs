@@ -70,7 +70,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         // A jet peaking at 250 hPa: 30 m/s ± 5 m/s and ± 15° by member.
         let k = f64::from(p) / f64::from(m.max(2) - 1) * 2.0 - 1.0;
         let speed = 30.0 + 5.0 * k;
-        let dir = (15.0 * k).to_radians();
+        let turn = (15.0 * k).to_radians();
         let out = analytic_run_into(
             wr,
             run,
@@ -85,9 +85,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 } else if param == Parameter::TMP {
                     standard_at_geopotential(h).temperature_k
                 } else if param == Parameter::UGRD {
-                    jet * dir.cos()
+                    jet * turn.cos()
                 } else {
-                    jet * dir.sin()
+                    jet * turn.sin()
                 }
             },
             Some(&|_, _| 150.0),
