@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use std::process::Output;
 
 mod common;
-use common::habrisk;
+use common::{habrisk, pdftotext};
 
 use chrono::{DateTime, TimeZone, Utc};
 use habrisk::atmosphere::{pressure_altitude_m, standard_at_geopotential};
@@ -298,6 +298,18 @@ fn per_member_zone_probabilities_say_which_forecast_drives_the_risk() {
     assert!((hi - (1.0 - 0.025f64.powf(0.1))).abs() < 1e-6, "{hi}");
     // The whole ensemble: 10 of 30 landed in the zone.
     assert_eq!(sj["zones"][0]["landing"]["k"], 10);
+    // The report's NWP page: the split and the zone's per-member lines.
+    let text = pdftotext(&bytes(&out.join("report.pdf")), d);
+    assert!(
+        text.contains("NWP ensemble: which forecasts drive the risk"),
+        "{text}"
+    );
+    assert!(text.contains("law of total variance"), "{text}");
+    assert!(
+        text.contains("Zone EAST: landing and entry by NWP member"),
+        "{text}"
+    );
+    assert!(text.contains("0     landing 10 of 10 p 1.000 [0.692, 1.000]"), "{text}");
 }
 
 #[test]

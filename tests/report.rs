@@ -141,6 +141,7 @@ fn fake_data(decision: Decision, synthetic: bool) -> ReportData {
         },
     ];
     ReportData {
+        nwp: None,
         title: "habrisk pre-flight assessment".into(),
         decision,
         synthetic_weather: synthetic,

@@ -309,6 +309,7 @@ pub(super) fn report_data(
         launch_diameter_m: crate::assess::launch_diameter_m(plan, weather),
     };
     ReportData {
+        nwp: s.nwp_breakdown.clone(),
         regulation: s.regulation.clone(),
         notice_facts,
         title: "habrisk pre-flight assessment".to_string(),

@@ -67,6 +67,9 @@ pub struct ReportData {
     pub regulation: crate::regulation::Regulation,
     /// What the notices take from the plan beyond the path: payload mass, launch diameter.
     pub notice_facts: crate::regulation::NoticeFacts,
+    /// The NWP ensemble breakdown (`summary.json` `nwp_breakdown`); `None` for deterministic
+    /// weather (no page).
+    pub nwp: Option<crate::ensemble::nwp::NwpBreakdown>,
 }
 
 /// A zone footprint to draw.

@@ -24,12 +24,14 @@ mod distributions_page;
 mod draw;
 mod hindcast_page;
 mod map_page;
+mod nwp_page;
 mod provenance_page;
 mod regulation_section;
 use decision_page::*;
 use distributions_page::*;
 use draw::*;
 use map_page::*;
+use nwp_page::*;
 use provenance_page::*;
 use regulation_section::*;
 
@@ -109,6 +111,7 @@ pub fn render_pdf(data: &ReportData) -> crate::Result<Vec<u8>> {
     let (map, heat) = map_page(data);
     canvases.push(map);
     canvases.push(distributions_page(data));
+    canvases.extend(nwp_pages(data));
     canvases.extend(provenance_pages(data));
 
     let total = canvases.len();
