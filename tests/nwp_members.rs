@@ -309,7 +309,10 @@ fn per_member_zone_probabilities_say_which_forecast_drives_the_risk() {
         text.contains("Zone EAST: landing and entry by NWP member"),
         "{text}"
     );
-    assert!(text.contains("0     landing 10 of 10 p 1.000 [0.692, 1.000]"), "{text}");
+    assert!(
+        text.contains("0     landing 10 of 10 p 1.000 [0.692, 1.000]"),
+        "{text}"
+    );
 }
 
 #[test]
