@@ -46,7 +46,9 @@ impl Calibration {
             cd_low: 0.5071,
             cd_high: 0.1765,
             re_transition: 4.495e5,
-            re_width: 0.4945e5,
+            // The monotone width of these levels (drag.rs, `LatexDragLaw::monotone_width`):
+            // 4.495e5·(0.5071/0.1765 − 1); ASTRA's 11 % (0.4945e5) made the speed jump ≈ 65 %.
+            re_width: 8.420e5,
         },
         burst_weibull_scale: 0.9973,
         burst_weibull_shape: 9.52,

@@ -11,7 +11,7 @@
 //!   eq 8.83 ("Data correlation for drag coefficient for sphere", valid for Re < 10⁶).
 //! - A. Sóbester et al., "High-Altitude Gas Balloon Trajectory Prediction: A Monte Carlo Model",
 //!   AIAA J. 52(4), 2014, and its code ASTRA (`astra/flight_tools.py`, `balloonDrag`): a
-//!   flight-fitted latex C_d at two levels with a linear transition in Re ([`LatexDragLaw`]); the
+//!   flight-fitted latex C_d at two levels with a transition in Re ([`LatexDragLaw`], made C¹ here); the
 //!   default law is that form with constants fitted to 79 EOSS flights
 //!   ([`crate::physics::calibration`], docs/validation.md).
 
@@ -76,14 +76,32 @@ pub fn morrison_cd(re: f64) -> f64 {
 pub const MORRISON_CRISIS_RE: f64 = 240_113.0;
 
 /// A latex balloon's C_d in ASTRA's two-level form (Sóbester et al. 2014): `cd_low` below the
-/// transition Reynolds number, falling linearly over `re_width` to `cd_high` above it.
+/// transition Reynolds number a = `re_transition`, falling over `re_width` to `cd_high` above
+/// b = a + `re_width`.
+///
+/// ASTRA falls linearly in Re, which puts a kink (a jump of dC_d/dRe) at both ends of the fall.
+/// habrisk falls along the cubic Hermite smoothstep s(t) = 3t² − 2t³ (the C¹ Hermite interpolant
+/// with zero end slopes; Ebert et al., *Texturing and Modeling*, 3rd ed. 2003, §2.1) in log–log
+/// coordinates: with t = ln(Re/a)/ln(b/a) ∈ [0, 1],
+/// ln C_d = ln cd_low + s(t)·ln(cd_high/cd_low), continuous in value and slope at both ends, the
+/// geometric mean √(cd_low·cd_high) at the geometric midpoint √(ab).
+///
+/// The quasi-static ascent speed solves C_d(Re)·Re² = c (eq 19); it is a continuous function of
+/// the lift only where Re²C_d increases with Re, i.e. d ln C_d / d ln Re > −2. The steepest slope
+/// of this fall is 1.5·ln(cd_low/cd_high)/ln(b/a) (at t = ½). ASTRA's 11 % width with EOSS's
+/// levels (0.51 → 0.18) has a mean slope of −10: Re²C_d drops by 2.3× across the fall, the speed
+/// jumps by ≈ 70 % where the balloon's Re crosses it, and RK4 at a 20 s step loses its order on
+/// that jump (the starter's landing moved 13 m by day and 70 m at night against a 1.25 s
+/// reference, with the kink smoothed or not). [`LatexDragLaw::monotone_width`] gives the narrowest
+/// fall whose steepest slope is −1.5 (b/a = cd_low/cd_high): Re²C_d then grows at least as
+/// Re^½, the speed is C¹ in the lift, and the fitted laws use at least that width.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct LatexDragLaw {
     pub cd_low: f64,
     pub cd_high: f64,
     /// Re where the fall begins.
     pub re_transition: f64,
-    /// Width of the linear fall, in Re.
+    /// Width of the fall, in Re.
     pub re_width: f64,
 }
 
@@ -95,7 +113,25 @@ pub const ASTRA_LATEX: LatexDragLaw = LatexDragLaw {
     re_width: 0.363e5,
 };
 
+/// The cubic Hermite smoothstep 3t² − 2t³ on [0, 1]: 0 → 0, 1 → 1, slope 0 at both ends.
+fn smoothstep(t: f64) -> f64 {
+    t * t * (3.0 - 2.0 * t)
+}
+
 impl LatexDragLaw {
+    /// Narrowest fall, in Re, that keeps Re²C_d increasing with a margin: the fall ends at
+    /// b = a·cd_low/cd_high (so Re·C_d is equal at both ends), its steepest log–log slope is
+    /// −1.5 and Re²C_d grows at least as Re^½ (see the type's doc). 0 when cd_high ≥ cd_low.
+    pub fn monotone_width(cd_low: f64, cd_high: f64, re_transition: f64) -> f64 {
+        re_transition * (cd_low / cd_high - 1.0).max(0.0)
+    }
+
+    /// Fraction t ∈ (0, 1) of the fall in ln Re, or None on a level.
+    fn fraction(&self, re: f64) -> Option<f64> {
+        let (a, b) = (self.re_transition, self.re_transition + self.re_width);
+        (re > a && re < b).then(|| (re / a).ln() / (b / a).ln())
+    }
+
     /// C_d at a Reynolds number.
     pub fn cd(&self, re: f64) -> f64 {
         if re <= self.re_transition {
@@ -103,13 +139,25 @@ impl LatexDragLaw {
         } else if re >= self.re_transition + self.re_width {
             self.cd_high
         } else {
-            let f = (re - self.re_transition) / self.re_width;
-            self.cd_low + f * (self.cd_high - self.cd_low)
+            let t = self.fraction(re).unwrap_or(0.0);
+            (self.cd_low.ln() + smoothstep(t) * (self.cd_high / self.cd_low).ln()).exp()
+        }
+    }
+
+    /// dC_d/dRe (per unit Re): 0 on the levels; on the fall
+    /// C_d · 6t(1 − t) · ln(cd_high/cd_low) / (Re · ln(b/a)).
+    pub fn dcd_dre(&self, re: f64) -> f64 {
+        match self.fraction(re) {
+            None => 0.0,
+            Some(t) => {
+                let span = ((self.re_transition + self.re_width) / self.re_transition).ln();
+                self.cd(re) * 6.0 * t * (1.0 - t) * (self.cd_high / self.cd_low).ln() / (re * span)
+            }
         }
     }
 
     /// Smallest root of C_d(Re)·Re² = c, piece by piece: the constant pieces in closed form, the
-    /// linear piece (a cubic in Re) by bisection on 32 sub-intervals, each halved 60 times.
+    /// fall by bisection on 32 sub-intervals, each halved 60 times.
     fn solve(&self, c: f64) -> f64 {
         let low = (c / self.cd_low).sqrt();
         if low <= self.re_transition {
@@ -522,12 +570,116 @@ mod tests {
         assert!(t.reynolds < MORRISON_CRISIS_RE, "{}", t.reynolds);
     }
 
+    /// The log–log smoothstep fall by hand, for ASTRA's constants (0.425 → 0.225 over Re
+    /// 3.296e5 … 3.659e5): the levels at the ends; at the geometric midpoint √(ab) = 3.47276e5,
+    /// s = ½, so C_d = √(0.425·0.225) = 0.309 233; at t = ¼ (Re = a·(b/a)^¼ = 3.38323e5),
+    /// s = 3/16 − 2/64 = 0.15625, so C_d = 0.425·(0.225/0.425)^0.15625 = 0.384 797; the slope at the
+    /// midpoint is C_d·1.5·ln(0.225/0.425)/(Re·ln(b/a)) = −8.1305e-6 per unit Re.
+    #[test]
+    fn the_latex_fall_is_smooth_in_value_and_slope() {
+        let l = ASTRA_LATEX;
+        let (a, b) = (l.re_transition, l.re_transition + l.re_width);
+        assert_eq!(l.cd(a), 0.425);
+        assert_eq!(l.cd(b), 0.225);
+        let mid = (a * b).sqrt();
+        assert!((mid - 3.472_76e5).abs() < 1.0);
+        assert!((l.cd(mid) - 0.309_233).abs() < 1e-6, "{}", l.cd(mid));
+        let quarter = a * (b / a).powf(0.25);
+        assert!(
+            (l.cd(quarter) - 0.384_797).abs() < 1e-6,
+            "{}",
+            l.cd(quarter)
+        );
+        assert!(
+            (l.dcd_dre(mid) - (-8.1305e-6)).abs() < 1e-9,
+            "{}",
+            l.dcd_dre(mid)
+        );
+        // Continuity of value and of slope at both ends (one-sided difference quotients agree),
+        // and the analytic slope matches a central difference everywhere on the fall.
+        for end in [a, b] {
+            for eps in [1e-2, 1e-1, 1.0] {
+                assert!(
+                    (l.cd(end - eps) - l.cd(end + eps)).abs() < 1e-9,
+                    "value at {end}"
+                );
+                let right = (l.cd(end + eps) - l.cd(end)) / eps;
+                let left = (l.cd(end) - l.cd(end - eps)) / eps;
+                assert!(
+                    (right - left).abs() < 1e-9 * (1.0 + eps),
+                    "slope at {end}: {right} vs {left}"
+                );
+            }
+        }
+        for k in 1..20 {
+            let re = a + (b - a) * k as f64 / 20.0;
+            let fd = (l.cd(re + 1.0) - l.cd(re - 1.0)) / 2.0;
+            assert!((fd - l.dcd_dre(re)).abs() < 1e-11, "{re}: {fd}");
+        }
+        let mut last = l.cd_low;
+        for k in 0..=100 {
+            let c = l.cd(a + (b - a) * k as f64 / 100.0);
+            assert!(c <= last && c >= l.cd_high);
+            last = c;
+        }
+    }
+
+    /// With the monotone width, Re²C_d increases through the fall (local exponent ≥ ½), so the
+    /// quasi-static speed is continuous in the lift; with ASTRA's 11 % width and EOSS-like levels
+    /// it falls, and the speed jumps (the case the width rule exists for).
+    #[test]
+    fn the_monotone_width_keeps_the_ascent_speed_continuous() {
+        let (cl, ch, a) = (0.5071, 0.1765, 4.495e5);
+        let w = LatexDragLaw::monotone_width(cl, ch, a);
+        assert!((a + w - a * cl / ch).abs() < 1e-6);
+        let smooth = LatexDragLaw {
+            cd_low: cl,
+            cd_high: ch,
+            re_transition: a,
+            re_width: w,
+        };
+        let narrow = LatexDragLaw {
+            re_width: 0.11 * a,
+            ..smooth
+        };
+        let f = |l: &LatexDragLaw, re: f64| l.cd(re) * re * re;
+        let mut re = 0.9 * a;
+        while re < 1.1 * (a + w) {
+            let step = 1.001;
+            // d ln(Re²C_d)/d ln Re ≥ ½ (with a little slack for the finite difference).
+            let slope = (f(&smooth, re * step) / f(&smooth, re)).ln() / step.ln();
+            assert!(slope > 0.49, "Re {re}: exponent {slope}");
+            re *= step;
+        }
+        assert!(f(&narrow, 1.11 * a) < 0.5 * f(&narrow, a));
+        // The speed at a lift just above and below the top of Re²C_d of the narrow law: a jump
+        // of ≈ 65 % (from the low branch near a to the high level, Re ∝ √(c/C_d)) for the narrow
+        // law, none for the smooth one.
+        let (rho, r, mu) = (1.0, 1.0, 1.8e-5);
+        let area = std::f64::consts::PI;
+        let force_at = |c: f64| c * area * mu * mu / (8.0 * rho * r * r);
+        // The top of the narrow law's Re²C_d (its slope is 0 at a, so the top is just inside).
+        let c_top = (0..=10_000)
+            .map(|k| f(&narrow, a * (1.0 + 0.11 * k as f64 / 10_000.0)))
+            .fold(0.0, f64::max);
+        let speed = |l: LatexDragLaw, c: f64| {
+            terminal_speed(DragModel::Latex(l), 1.0, force_at(c), rho, r, area, mu).speed_mps
+        };
+        let jump = speed(narrow, c_top * 1.0001) / speed(narrow, c_top * 0.9999);
+        assert!(jump > 1.5, "{jump}");
+        let c_mid = f(&smooth, (a * (a + w)).sqrt());
+        let ratio = speed(smooth, c_mid * 1.0001) / speed(smooth, c_mid * 0.9999);
+        assert!(ratio < 1.001, "{ratio}");
+    }
+
     #[test]
     fn the_latex_law_has_astras_levels_and_its_solver_the_force_balance() {
         // ASTRA's published means: 0.425 below Re 3.296e5, 0.225 above 3.659e5, halfway between.
         assert_eq!(ASTRA_LATEX.cd(1e5), 0.425);
         assert_eq!(ASTRA_LATEX.cd(5e5), 0.225);
-        assert!((ASTRA_LATEX.cd(3.296e5 + 0.5 * 0.363e5) - 0.325).abs() < 1e-12);
+        // (habrisk's fall is the log–log smoothstep: the geometric mean at the geometric middle.)
+        let mid = (3.296e5f64 * 3.659e5).sqrt();
+        assert!((ASTRA_LATEX.cd(mid) - (0.425f64 * 0.225).sqrt()).abs() < 1e-12);
         // Every solution satisfies s C_d(Re) Re² = 8 ρ F r² / (A μ²), on both levels.
         let (rho, r, mu) = (1.0, 1.5, 1.7e-5);
         let area = std::f64::consts::PI * r * r;

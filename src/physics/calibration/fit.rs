@@ -14,8 +14,10 @@
 //!    solved for C_d). The two-level law (ASTRA's form, width 11 % of the transition as ASTRA's)
 //!    is fitted by least squares in ln C_d: for each transition Re on a grid, each level is the
 //!    geometric mean of the points on its side. Then, because the thermal model warms the gas by
-//!    day (more lift than at ambient), both levels are scaled by (median predicted/observed mean
-//!    ascent rate)² over the training flights flown with the full model, twice (w ∝ C_d^−½).
+//!    day (more lift than at ambient), both levels and the transition are refined by Nelder–Mead
+//!    on Σ |ln(predicted/observed mean ascent rate)| over the training flights flown with the
+//!    full model. The fitted fall is at least [`LatexDragLaw::monotone_width`] wide
+//!    ([`law_with_width`]), so that the ascent speed is continuous (docs/validation.md).
 //! 2. **burst**: each training flight is flown without bursting; the canopy diameter it has where
 //!    the real flight burst, over the balloon's nominal (table) diameter, is one sample of the
 //!    burst factor; a Weibull is fitted by maximum likelihood.
@@ -44,8 +46,25 @@ use crate::ensemble::draws::weibull_quantile as drawn_quantile;
 /// Lowest burst a flight may show to count as a natural burst, m (below it the balloon failed
 /// or was cut down: EOSS-300 ended at 3.4 km).
 pub const MIN_NATURAL_BURST_M: f64 = 10_000.0;
-/// Width of the drag transition as a share of its Re (ASTRA's 0.363e5 / 3.296e5).
+/// Width of the drag transition as a share of its Re (ASTRA's 0.363e5 / 3.296e5): the narrowest
+/// fall fitted; [`law_with_width`] widens it to [`LatexDragLaw::monotone_width`] where the levels
+/// need it for a continuous ascent speed.
 pub const TRANSITION_WIDTH_SHARE: f64 = 0.110;
+
+/// The two-level law with the fall that the fit uses: ASTRA's 11 % share, or the monotone width
+/// when that is wider (it is for every EOSS fit: their levels differ by ≈ 2.9×).
+pub fn law_with_width(cd_low: f64, cd_high: f64, re_transition: f64) -> LatexDragLaw {
+    LatexDragLaw {
+        cd_low,
+        cd_high,
+        re_transition,
+        re_width: (TRANSITION_WIDTH_SHARE * re_transition).max(LatexDragLaw::monotone_width(
+            cd_low,
+            cd_high,
+            re_transition,
+        )),
+    }
+}
 /// Burst quantiles whose range the validation checks (the members' 5–95 %).
 pub const BURST_RANGE: (f64, f64) = (0.05, 0.95);
 
@@ -644,12 +663,7 @@ pub fn fit(cases: &[FlightCase], source: &str) -> Result<Calibration> {
     // minimised by Nelder–Mead in (ln cd_low, ln cd_high, ln re_transition) from the implied
     // law.
     let misfit = |x: &[f64; 3]| -> f64 {
-        let law = LatexDragLaw {
-            cd_low: x[0].exp(),
-            cd_high: x[1].exp(),
-            re_transition: x[2].exp(),
-            re_width: TRANSITION_WIDTH_SHARE * x[2].exp(),
-        };
+        let law = law_with_width(x[0].exp(), x[1].exp(), x[2].exp());
         let model = Model::calibrated(Calibration {
             drag: law,
             ..cal.clone()
@@ -674,12 +688,7 @@ pub fn fit(cases: &[FlightCase], source: &str) -> Result<Calibration> {
     };
     let start = [drag.cd_low.ln(), drag.cd_high.ln(), drag.re_transition.ln()];
     let best = nelder_mead(misfit, start, [0.15, 0.15, 0.2], 90);
-    drag = LatexDragLaw {
-        cd_low: best[0].exp(),
-        cd_high: best[1].exp(),
-        re_transition: best[2].exp(),
-        re_width: TRANSITION_WIDTH_SHARE * best[2].exp(),
-    };
+    drag = law_with_width(best[0].exp(), best[1].exp(), best[2].exp());
     cal.drag = drag;
     // Burst (step 2), with the final drag.
     let model = Model::calibrated(cal.clone());
