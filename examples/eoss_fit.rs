@@ -7,9 +7,11 @@
 use std::path::PathBuf;
 
 use habrisk::flight::log::eoss;
+use habrisk::physics::calibration::Calibration;
+use habrisk::physics::calibration::decompose::{ORACLES, recomposed_landing_error_m};
 use habrisk::physics::calibration::fit::{
-    CaseResult, FlightCase, Model, Summary, burst_factors_with_film, cross_validate, evaluate_all,
-    fit,
+    CaseResult, FlightCase, Model, Summary, WindSwitch, burst_factors_with_film, cross_validate,
+    evaluate_all, evaluate_case, fit,
 };
 
 fn main() -> habrisk::Result<()> {
@@ -39,12 +41,19 @@ fn main() -> habrisk::Result<()> {
         }
         return Ok(());
     }
+    noise_floor(&cases);
+    if std::env::var_os("EOSS_DECOMPOSE_SHIPPED").is_some() {
+        // Quick look (not held back): every flight with the shipped calibration.
+        let cals = vec![Calibration::EOSS; 1];
+        return decompose(&cases, &cals);
+    }
     let all = fit(&cases, "EOSS-291…369 (all usable flights)")?;
     println!("full fit: {all:?}");
     let (held, cals) = cross_validate(&cases, 5)?;
     for c in &cals {
         println!("fold: {}", c.describe());
     }
+    decompose(&cases, &cals)?;
     let before = evaluate_all(&cases, &Model::before_issue_12())?;
     println!("\nbefore (all flights, no fit): {:?}", Summary::of(&before));
     println!("after (5-fold held back):      {:?}", Summary::of(&held));
@@ -52,6 +61,9 @@ fn main() -> habrisk::Result<()> {
     println!("\nname factor film-air(K)");
     for (n, x, f) in &film {
         println!("{n} {x:.4} {f:.1}");
+    }
+    if let Some(dir) = std::env::var_os("EOSS_PLOTS") {
+        plots(&PathBuf::from(dir), &before, &held)?;
     }
     println!(
         "\n| flight | size g | ascent real | before | after | burst real | before | after | after 5–95 % | descent real s | before | after | landing error before km | after km |"
@@ -61,6 +73,349 @@ fn main() -> habrisk::Result<()> {
         row(b, a);
     }
     Ok(())
+}
+
+/// The data's own ascent-rate noise floor (docs/validation.md): per balloon size, the real mean
+/// ascent rate regressed on the recorded fill alone, ln w = a + b ln(free lift) + c ln(gross
+/// lift) (the force balance's variables: w ∝ √(F/(ρ C_d A)), A ∝ V^⅔ ∝ gross lift^⅔), each flight
+/// predicted from the others of its size (leave-one-out). A fit this free still misses by the
+/// scatter of flights with the same fill (weather, fill reading, balloon batch): its median
+/// absolute error is what any model driven by the recorded fill can expect to approach.
+fn noise_floor(cases: &[FlightCase]) {
+    let mut all = Vec::new();
+    for size in [1500.0, 2000.0, 3000.0] {
+        let rows: Vec<(f64, f64, f64, &str)> = cases
+            .iter()
+            .filter(|c| c.burst_naturally() && c.log.fill.balloon_size_g == Some(size))
+            .filter_map(|c| {
+                let f = &c.log.fill;
+                let w = c.metrics.mean_ascent_rate_mps?;
+                let free = f.neck_lift_kg? - f.neckload_kg?;
+                let gross = f.neck_lift_kg? + f.balloon_mass_kg?;
+                (free > 0.0).then(|| (w.ln(), free.ln(), gross.ln(), c.log.name.as_str()))
+            })
+            .collect();
+        if rows.len() < 6 {
+            println!("noise floor {size:.0} g: {} flights, too few", rows.len());
+            continue;
+        }
+        let mut errs = Vec::new();
+        for i in 0..rows.len() {
+            let train: Vec<_> = rows
+                .iter()
+                .enumerate()
+                .filter(|(j, _)| *j != i)
+                .map(|(_, r)| *r)
+                .collect();
+            let beta = ols3(&train);
+            let r = rows[i];
+            let pred = beta[0] + beta[1] * r.1 + beta[2] * r.2;
+            errs.push(((pred - r.0).exp() - 1.0).abs());
+        }
+        let mut sorted = errs.clone();
+        sorted.sort_by(f64::total_cmp);
+        println!(
+            "noise floor {size:.0} g: {} flights, leave-one-out median abs error {:.1} %, 75 % {:.1} %",
+            rows.len(),
+            100.0 * sorted[sorted.len() / 2],
+            100.0 * sorted[(sorted.len() * 3) / 4]
+        );
+        all.extend(errs);
+    }
+    all.sort_by(f64::total_cmp);
+    if !all.is_empty() {
+        println!(
+            "noise floor, all sizes: {} flights, median abs error {:.1} %",
+            all.len(),
+            100.0 * all[all.len() / 2]
+        );
+    }
+}
+
+/// Ordinary least squares of y on (1, x1, x2) by the normal equations (Cramer's rule).
+fn ols3(rows: &[(f64, f64, f64, &str)]) -> [f64; 3] {
+    let mut a = [[0.0; 3]; 3];
+    let mut b = [0.0; 3];
+    for &(y, x1, x2, _) in rows {
+        let x = [1.0, x1, x2];
+        for i in 0..3 {
+            for j in 0..3 {
+                a[i][j] += x[i] * x[j];
+            }
+            b[i] += x[i] * y;
+        }
+    }
+    let det = |m: &[[f64; 3]; 3]| {
+        m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1])
+            - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
+            + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0])
+    };
+    let d = det(&a);
+    let mut out = [0.0; 3];
+    for (k, o) in out.iter_mut().enumerate() {
+        let mut m = a;
+        for i in 0..3 {
+            m[i][k] = b[i];
+        }
+        *o = det(&m) / d;
+    }
+    out
+}
+
+/// The landing-error decomposition of docs/validation.md: each usable flight i flown with the
+/// calibration of its fold (i mod the number of calibrations), recomposed with real and model
+/// parts, and flown by the integrator with the winds switched at the real and at its own burst.
+fn decompose(cases: &[FlightCase], cals: &[Calibration]) -> habrisk::Result<()> {
+    let usable: Vec<&FlightCase> = cases.iter().filter(|c| c.burst_naturally()).collect();
+    let mut rows: Vec<Vec<f64>> = vec![Vec::new(); ORACLES.len() + 2];
+    println!(
+        "\ndecomposition per flight (km): name, {} recompositions, integrator real-burst switch, own-burst switch",
+        ORACLES.len()
+    );
+    for (i, c) in usable.iter().enumerate() {
+        let model = Model::calibrated(cals[i % cals.len()].clone());
+        let d = c.nominal_burst_diameter_m * model.nominal_burst_factor;
+        let (_, pts) = c.fly(&model, d, 8.0 * 3600.0)?;
+        let mut line = c.log.name.to_string();
+        for (k, (_, o)) in ORACLES.iter().enumerate() {
+            let e = recomposed_landing_error_m(c, &pts, *o);
+            if let Some(e) = e {
+                rows[k].push(e);
+            }
+            line += &format!(" {}", f1(e, 1e-3, 1));
+        }
+        let real_switch = Model {
+            wind_switch: WindSwitch::RealBurst,
+            ..model.clone()
+        };
+        for (k, m) in [(ORACLES.len(), &real_switch), (ORACLES.len() + 1, &model)] {
+            let e = evaluate_case(c, m)?.landing_error_m;
+            if let Some(e) = e {
+                rows[k].push(e);
+            }
+            line += &format!(" {}", f1(e, 1e-3, 1));
+        }
+        println!("{line}");
+    }
+    println!(
+        "\n| recomposition | median km | mean km | 75 % km | flights |\n|---|---|---|---|---|"
+    );
+    let labels: Vec<&str> = ORACLES
+        .iter()
+        .map(|(l, _)| *l)
+        .chain([
+            "integrator, winds switched at the real burst",
+            "integrator, winds switched at its own burst",
+        ])
+        .collect();
+    for (l, mut v) in labels.into_iter().zip(rows) {
+        v.sort_by(f64::total_cmp);
+        let q = |p: f64| v[((v.len() - 1) as f64 * p).round() as usize] * 1e-3;
+        println!(
+            "| {l} | {:.1} | {:.1} | {:.1} | {} |",
+            q(0.5),
+            v.iter().sum::<f64>() / v.len() as f64 * 1e-3,
+            q(0.75),
+            v.len()
+        );
+    }
+    Ok(())
+}
+
+/// The SVG figures of docs/validation/ (`EOSS_PLOTS=docs/validation`): predicted against real
+/// ascent rate, burst altitude and descent time, and the landing error's CDF, before (the model
+/// before issue 12) and after (held back).
+fn plots(
+    dir: &std::path::Path,
+    before: &[CaseResult],
+    after: &[CaseResult],
+) -> habrisk::Result<()> {
+    std::fs::create_dir_all(dir).map_err(|e| habrisk::Error::io(dir.display().to_string(), e))?;
+    type Get = fn(&CaseResult) -> Option<(f64, f64)>;
+    let figures: [(&str, &str, Get); 3] = [
+        ("ascent_rate", "mean ascent rate, m/s", |r| {
+            Some((r.observed_mean_ascent_mps?, r.predicted_mean_ascent_mps?))
+        }),
+        ("burst_altitude", "burst altitude, km", |r| {
+            Some((r.observed_burst_m * 1e-3, r.predicted_burst_m? * 1e-3))
+        }),
+        ("descent_time", "descent time, min", |r| {
+            Some((r.observed_descent_s? / 60.0, r.predicted_descent_s? / 60.0))
+        }),
+    ];
+    for (file, label, get) in figures {
+        let b: Vec<(f64, f64)> = before.iter().filter_map(get).collect();
+        let a: Vec<(f64, f64)> = after.iter().filter_map(get).collect();
+        let svg = scatter_svg(
+            label,
+            &[
+                ("before", "#c0392b", &b),
+                ("after (held back)", "#1f5fa8", &a),
+            ],
+        );
+        write(&dir.join(format!("{file}.svg")), &svg)?;
+    }
+    let cdf = |v: &[CaseResult]| {
+        let mut e: Vec<f64> = v
+            .iter()
+            .filter_map(|r| r.landing_error_m)
+            .map(|m| m * 1e-3)
+            .collect();
+        e.sort_by(f64::total_cmp);
+        let n = e.len() as f64;
+        e.into_iter()
+            .enumerate()
+            .map(|(i, x)| (x, (i + 1) as f64 / n))
+            .collect::<Vec<_>>()
+    };
+    let svg = cdf_svg(&[
+        ("before", "#c0392b", &cdf(before)),
+        ("after (held back)", "#1f5fa8", &cdf(after)),
+    ]);
+    write(&dir.join("landing_error_cdf.svg"), &svg)
+}
+
+fn write(path: &std::path::Path, text: &str) -> habrisk::Result<()> {
+    std::fs::write(path, text).map_err(|e| habrisk::Error::io(path.display().to_string(), e))
+}
+
+/// A plotted series: name, colour, points.
+type Series<'a> = (&'a str, &'a str, &'a Vec<(f64, f64)>);
+
+const W: f64 = 520.0;
+const H: f64 = 520.0;
+const M: f64 = 60.0;
+
+/// Axes from lo to hi on both x and y, 5 ticks.
+fn frame(title: &str, xlabel: &str, ylabel: &str, x: (f64, f64), y: (f64, f64)) -> String {
+    let mut s = format!(
+        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{W}\" height=\"{H}\" font-family=\"sans-serif\" font-size=\"12\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n<text x=\"{}\" y=\"24\" text-anchor=\"middle\" font-size=\"14\">{title}</text>\n<rect x=\"{M}\" y=\"{M}\" width=\"{}\" height=\"{}\" fill=\"none\" stroke=\"black\"/>\n",
+        W / 2.0,
+        W - 2.0 * M,
+        H - 2.0 * M
+    );
+    for k in 0..=4 {
+        let f = k as f64 / 4.0;
+        let (px, py) = (M + f * (W - 2.0 * M), H - M - f * (H - 2.0 * M));
+        s += &format!(
+            "<text x=\"{px:.1}\" y=\"{:.1}\" text-anchor=\"middle\">{:.3}</text>\n<text x=\"{:.1}\" y=\"{:.1}\" text-anchor=\"end\">{:.3}</text>\n",
+            H - M + 16.0,
+            fmt_tick(x.0 + f * (x.1 - x.0)),
+            M - 6.0,
+            py + 4.0,
+            fmt_tick(y.0 + f * (y.1 - y.0))
+        );
+    }
+    s += &format!(
+        "<text x=\"{}\" y=\"{}\" text-anchor=\"middle\">{xlabel}</text>\n<text x=\"16\" y=\"{}\" text-anchor=\"middle\" transform=\"rotate(-90 16 {})\">{ylabel}</text>\n",
+        W / 2.0,
+        H - 20.0,
+        H / 2.0,
+        H / 2.0
+    );
+    s
+}
+
+fn fmt_tick(v: f64) -> f64 {
+    (v * 100.0).round() / 100.0
+}
+
+fn to_px(v: f64, lo: f64, hi: f64, vertical: bool) -> f64 {
+    let f = (v - lo) / (hi - lo);
+    if vertical {
+        H - M - f * (H - 2.0 * M)
+    } else {
+        M + f * (W - 2.0 * M)
+    }
+}
+
+fn legend(s: &mut String, series: &[(&str, &str)]) {
+    for (i, (name, colour)) in series.iter().enumerate() {
+        let y = M + 16.0 + 16.0 * i as f64;
+        *s += &format!(
+            "<circle cx=\"{}\" cy=\"{}\" r=\"4\" fill=\"{colour}\"/><text x=\"{}\" y=\"{}\">{name}</text>\n",
+            M + 12.0,
+            y - 4.0,
+            M + 22.0,
+            y
+        );
+    }
+}
+
+/// Predicted (y) against real (x), with the 1:1 line.
+fn scatter_svg(label: &str, series: &[Series]) -> String {
+    let all = series
+        .iter()
+        .flat_map(|s| s.2.iter())
+        .flat_map(|p| [p.0, p.1]);
+    let (lo, hi) = all.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+        (a.min(v), b.max(v))
+    });
+    let pad = 0.05 * (hi - lo);
+    let (lo, hi) = (lo - pad, hi + pad);
+    let mut s = frame(
+        &format!("{label}: predicted against real (78 EOSS flights)"),
+        &format!("real {label}"),
+        &format!("predicted {label}"),
+        (lo, hi),
+        (lo, hi),
+    );
+    s += &format!(
+        "<line x1=\"{M}\" y1=\"{}\" x2=\"{}\" y2=\"{M}\" stroke=\"gray\" stroke-dasharray=\"4 3\"/>\n",
+        H - M,
+        W - M
+    );
+    for (_, colour, pts) in series {
+        for (x, y) in pts.iter() {
+            s += &format!(
+                "<circle cx=\"{:.1}\" cy=\"{:.1}\" r=\"3\" fill=\"{colour}\" fill-opacity=\"0.7\"/>\n",
+                to_px(*x, lo, hi, false),
+                to_px(*y, lo, hi, true)
+            );
+        }
+    }
+    legend(
+        &mut s,
+        &series.iter().map(|x| (x.0, x.1)).collect::<Vec<_>>(),
+    );
+    s + "</svg>\n"
+}
+
+/// Empirical CDF of the landing error, km.
+fn cdf_svg(series: &[Series]) -> String {
+    let hi = series
+        .iter()
+        .flat_map(|s| s.2.iter().map(|p| p.0))
+        .fold(0.0, f64::max)
+        * 1.05;
+    let mut s = frame(
+        "landing error on the flight's own winds: CDF (78 EOSS flights)",
+        "landing error, km",
+        "share of flights",
+        (0.0, hi),
+        (0.0, 1.0),
+    );
+    for (_, colour, pts) in series {
+        let path: Vec<String> = pts
+            .iter()
+            .map(|(x, y)| {
+                format!(
+                    "{:.1},{:.1}",
+                    to_px(*x, 0.0, hi, false),
+                    to_px(*y, 0.0, 1.0, true)
+                )
+            })
+            .collect();
+        s += &format!(
+            "<polyline points=\"{}\" fill=\"none\" stroke=\"{colour}\" stroke-width=\"2\"/>\n",
+            path.join(" ")
+        );
+    }
+    legend(
+        &mut s,
+        &series.iter().map(|x| (x.0, x.1)).collect::<Vec<_>>(),
+    );
+    s + "</svg>\n"
 }
 
 fn f1(x: Option<f64>, scale: f64, digits: usize) -> String {

@@ -80,19 +80,50 @@ fn the_calibrated_model_beats_the_old_one_on_held_back_flights() {
         "{after:?}"
     );
     assert_eq!(after.floats, 0, "no float where the flight burst");
-    // The goals it does not meet yet (6 %, 1 000 m, 6 %, 5 km) are not asserted; the figures
-    // must at least stay where the fit has them and beat the old model where it was wrong.
-    assert!(after.ascent_median_abs_error <= 0.10, "{after:?}");
+    assert!(after.burst_median_abs_error_m <= 1_000.0, "{after:?}");
+    // The goals it does not meet (ascent 6 %, descent 6 %, landing 5 km; docs/validation.md:
+    // the data's own ascent floor is ≈ 6.5 % and the landing error is the ascent's) are not
+    // asserted; guard bounds a little above the measured 7.4 %, 7.2 % and 11.8 km keep them
+    // from sliding back to the previous fit's 8.3 %, 8.0 %.
+    assert!(after.ascent_median_abs_error <= 0.080, "{after:?}");
     assert!(after.ascent_median_abs_error < 0.5 * before.ascent_median_abs_error);
-    assert!(after.burst_median_abs_error_m <= 1_500.0, "{after:?}");
-    assert!(after.descent_median_abs_error <= 0.10, "{after:?}");
-    assert!(
-        after.landing_median_error_m < before.landing_median_error_m,
-        "{after:?}"
-    );
+    assert!(after.descent_median_abs_error <= 0.078, "{after:?}");
+    assert!(after.landing_median_error_m <= 13_000.0, "{after:?}");
     assert!(
         before.ascent_mean_bias > 0.3,
         "the old model ascends too fast: {before:?}"
+    );
+}
+
+/// The landing decomposition of docs/validation.md: with the real ascent, burst and descent
+/// timing the flight's own sounding brings every flight back near its real landing (median
+/// measured 0.4 km, largest 8 km on EOSS-361's telemetry gap), so the landing error is the
+/// model's, not the sounding's; and of the model's parts the ascent rates cost the most.
+#[test]
+#[ignore = "needs ../shared"]
+fn the_landing_error_is_the_models_not_the_soundings() {
+    use habrisk::physics::calibration::Calibration;
+    use habrisk::physics::calibration::decompose::{ORACLES, recomposed_landing_error_m};
+    let cases = cases();
+    let model = Model::calibrated(Calibration::EOSS);
+    let mut parts: Vec<Vec<f64>> = vec![Vec::new(); ORACLES.len()];
+    for c in cases.iter().filter(|c| c.burst_naturally()) {
+        let d = c.nominal_burst_diameter_m * model.nominal_burst_factor;
+        let (_, pts) = c.fly(&model, d, 8.0 * 3600.0).unwrap();
+        for (k, (_, o)) in ORACLES.iter().enumerate() {
+            parts[k].push(recomposed_landing_error_m(c, &pts, *o).expect("recomposed"));
+        }
+    }
+    let median = |v: &mut Vec<f64>| {
+        v.sort_by(f64::total_cmp);
+        v[v.len() / 2]
+    };
+    let m: Vec<f64> = parts.iter_mut().map(median).collect();
+    eprintln!("medians m: {m:?}");
+    assert!(m[0] < 1_000.0, "all real: {} m", m[0]);
+    assert!(
+        m[1] > m[2] && m[1] > m[3],
+        "ascent is the largest part: {m:?}"
     );
 }
 

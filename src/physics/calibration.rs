@@ -9,6 +9,7 @@
 //! their own with `habrisk calibrate` and names the file in a plan
 //! (`[model] calibration = "calibration.toml"`).
 
+pub mod decompose;
 pub mod fit;
 
 use std::path::Path;
@@ -43,15 +44,16 @@ impl Calibration {
     /// `const` cannot hold a `String`); [`Calibration::shipped`] fills it.
     pub const EOSS: Calibration = Calibration {
         drag: LatexDragLaw {
-            cd_low: 0.5071,
-            cd_high: 0.1765,
-            re_transition: 4.495e5,
+            cd_low: 0.4353,
+            cd_high: 0.2587,
+            re_transition: 4.325e5,
             // The monotone width of these levels (drag.rs, `LatexDragLaw::monotone_width`):
-            // 4.495e5·(0.5071/0.1765 − 1); ASTRA's 11 % (0.4945e5) made the speed jump ≈ 65 %.
-            re_width: 8.420e5,
+            // 4.325e5·(0.4353/0.2587 − 1), the fall the fit flies (ASTRA's 11 % made the
+            // quasi-static speed jump where Re crossed it).
+            re_width: 2.952e5,
         },
-        burst_weibull_scale: 0.9973,
-        burst_weibull_shape: 9.52,
+        burst_weibull_scale: 1.010,
+        burst_weibull_shape: 9.688,
         descent_density_exponent: 0.5389,
         parachute_drag_factor: 1.177,
         source: String::new(),

@@ -204,7 +204,9 @@ impl FlightCase {
         plan
     }
 
-    /// Fly the case's nominal flight with a model and a burst diameter.
+    /// Fly the case's nominal flight with a model and a burst diameter, on the case's winds
+    /// switched from the ascent's sounding to the descent's as the model says
+    /// ([`Model::wind_switch`]).
     pub fn fly(
         &self,
         model: &Model,
@@ -212,9 +214,39 @@ impl FlightCase {
         max_duration_s: f64,
     ) -> Result<(FlightStatus, Vec<TrackPoint>)> {
         let plan = self.plan_with(model, burst_diameter_m, max_duration_s);
-        let (r, points) = crate::assess::nominal_flight(&plan, &self.sounding)?;
-        Ok((r.status, points))
+        match model.wind_switch {
+            WindSwitch::RealBurst => {
+                let (r, points) = crate::assess::nominal_flight(&plan, &self.sounding)?;
+                Ok((r.status, points))
+            }
+            WindSwitch::OwnBurst => {
+                // The ascent on the ascent's sounding alone; then, from the model's own burst
+                // on, the same flight again with the descent's (identical up to the burst: the
+                // weather before it is the same, the integrator deterministic).
+                let mut winds = self.sounding.clone();
+                winds.switch_unix_s = f64::INFINITY;
+                let (r, points) = crate::assess::nominal_flight(&plan, &winds)?;
+                let Some(b) = r.burst.filter(|_| winds.descent.is_some()) else {
+                    return Ok((r.status, points));
+                };
+                winds.switch_unix_s = b.point.time_unix_s;
+                let (r, points) = crate::assess::nominal_flight(&plan, &winds)?;
+                Ok((r.status, points))
+            }
+        }
     }
+}
+
+/// When a flight flown on a log's own winds leaves the ascent's sounding for the descent's.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum WindSwitch {
+    /// At the real flight's burst time (before the landing decomposition of docs/validation.md):
+    /// a model that bursts later climbs its last minutes in the descent's winds, one that bursts
+    /// earlier falls its first minutes in the ascent's.
+    RealBurst,
+    /// At the model's own burst: ascent winds for its whole ascent, descent winds for its whole
+    /// descent.
+    OwnBurst,
 }
 
 /// A model to fly: the calibration, the drag law choice, and how the nominal burst factor is
@@ -224,6 +256,8 @@ pub struct Model {
     pub calibration: Calibration,
     pub drag: DragChoice,
     pub nominal_burst_factor: f64,
+    /// How the flight's own winds are switched at burst.
+    pub wind_switch: WindSwitch,
 }
 
 impl Model {
@@ -233,6 +267,7 @@ impl Model {
             nominal_burst_factor: calibration.nominal_burst_factor(),
             calibration,
             drag: DragChoice::Calibrated,
+            wind_switch: WindSwitch::OwnBurst,
         }
     }
 
@@ -250,6 +285,7 @@ impl Model {
             },
             drag: DragChoice::Conner,
             nominal_burst_factor: 1.0,
+            wind_switch: WindSwitch::OwnBurst,
         }
     }
 }
