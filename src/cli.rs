@@ -182,13 +182,25 @@ pub struct WindowArgs {
 
 #[derive(Args, Debug)]
 pub struct CalibrateArgs {
-    /// Flight logs (EOSS processed CSV files).
+    /// Flight logs: generic CSV (time, lat, lon, alt in m, optional pressure_pa,
+    /// temperature_k), EOSS processed CSV, or GPX; the format is detected. Their fill comes
+    /// from --plans, or from the EOSS metadata beside an EOSS log.
     pub logs: Vec<PathBuf>,
+    /// The logs' format instead of detecting it.
+    #[arg(long = "log-format", value_enum, value_name = "FORMAT")]
+    pub log_format: Option<LogFormatArg>,
+    /// The generic CSV's column names, e.g. time=Time,alt=Altitude (keys: time, lat, lon, alt,
+    /// pressure_pa, temperature_k).
+    #[arg(long, value_name = "KEY=NAME,...")]
+    pub columns: Option<String>,
     /// One plan per log, in the same order, giving each flight's fill (balloon, neck lift,
     /// payload, parachute) instead of the log's.
     #[arg(long, value_name = "PLAN", num_args = 1..)]
     pub plans: Vec<PathBuf>,
-    /// An EOSS flightlist.csv: every flight listed whose <name>.csv lies beside it.
+    /// A flight list: a habrisk CSV with one row per flight (columns log, format, columns, plan
+    /// or the fill: balloon, balloon_mass_kg, burst_diameter_m, gas, neck_lift_kg | gas_mass_kg,
+    /// payload_kg, parachute | descent_rate_mps; docs/hindcast.md), or an EOSS flightlist.csv
+    /// (every flight listed whose <name>.csv lies beside it).
     #[arg(long, value_name = "CSV")]
     pub flight_list: Option<PathBuf>,
     /// The calibration file to write; refused if it exists, unless --force.
@@ -256,6 +268,25 @@ pub enum LogFormatArg {
     Csv,
     Eoss,
     Gpx,
+}
+
+/// How to read logs: `--log-format` and `--columns` as the library takes them.
+pub fn log_options(
+    format: Option<LogFormatArg>,
+    columns: Option<&str>,
+) -> habrisk::Result<habrisk::flight::log::LogOptions> {
+    use habrisk::flight::log::{ColumnNames, LogFormat, LogOptions};
+    Ok(LogOptions {
+        format: format.map(|f| match f {
+            LogFormatArg::Csv => LogFormat::Csv,
+            LogFormatArg::Eoss => LogFormat::Eoss,
+            LogFormatArg::Gpx => LogFormat::Gpx,
+        }),
+        columns: match columns {
+            Some(spec) => ColumnNames::parse(spec)?,
+            None => ColumnNames::default(),
+        },
+    })
 }
 
 #[derive(Subcommand, Debug)]

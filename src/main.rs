@@ -167,6 +167,7 @@ fn run(cli: Cli) -> habrisk::Result<i32> {
         }
         Command::Calibrate(c) => {
             let run = commands::calibrate(&commands::CalibrateOptions {
+                log: cli::log_options(c.log_format, c.columns.as_deref())?,
                 logs: c.logs,
                 plans: c.plans,
                 flight_list: c.flight_list,

@@ -94,10 +94,8 @@ fn calibrate_refuses_what_it_cannot_fit() {
     let out = common::habrisk(&["calibrate", "log.csv", "--out", "c.toml"], dir.path());
     assert_eq!(out.status.code(), Some(2));
     let err = String::from_utf8(out.stderr).unwrap();
-    assert!(
-        err.contains("log.csv: line 1: not an EOSS flight file"),
-        "{err}"
-    );
+    // A generic CSV log is read (calibrate reads every log format); one row is not a flight.
+    assert!(err.contains("log.csv: line 2: only one data row"), "{err}");
     let out = common::habrisk(&["calibrate", "--out", "c.toml"], dir.path());
     assert_eq!(out.status.code(), Some(2));
     assert!(!dir.path().join("c.toml").exists());

@@ -2,25 +2,33 @@
 //! the model's free constants (physics::calibration::fit) to an operator's own flights and write
 //! them for `[model] calibration` in a plan, with the k-fold held-back figures in its comments.
 //!
-//! Logs: EOSS processed flight files (their fill from the metadata / flight list beside them).
-//! With `--plans`, one plan per log (same order) gives the fill instead: balloon, neck lift or gas
-//! mass, payload and parachute. `--flight-list` takes every flight of an EOSS `flightlist.csv`
-//! whose `<name>.csv` lies beside it.
+//! Logs are read by [`crate::flight::log::read_log`]: the generic CSV (configurable columns),
+//! GPX, or the EOSS processed CSV (detected). A flight's fill — balloon, gas, neck lift, payload,
+//! parachute — comes from, in order: its plan (`--plans`, one per log, or a list row's `plan`);
+//! a habrisk flight list's fill columns; the EOSS metadata beside an EOSS log. A log with no
+//! fill from any of them is refused naming the log.
+//!
+//! `--flight-list` reads either an EOSS `flightlist.csv` (every flight listed whose
+//! `<name>.csv` lies beside it) or a habrisk flight list: a CSV with a `log` column, one row per
+//! flight, its columns ([`LIST_COLUMNS`]) described in docs/hindcast.md ("Calibrating on your
+//! own flights"). Its errors name the list and the row.
 
 use std::path::{Path, PathBuf};
 
 use crate::error::{Error, Result};
-use crate::flight::log::{FlightLog, eoss};
+use crate::flight::log::{ColumnNames, FlightLog, LogFormat, LogOptions, eoss, read_log};
 use crate::physics::balloon::neck_lift_from_gas_mass_kg;
 use crate::physics::calibration::Calibration;
 use crate::physics::calibration::fit::{FlightCase, Summary, cross_validate, fit};
 use crate::physics::gas::GasProperties;
-use crate::plan::{DescentSpec, FlightPlan, Lift};
+use crate::plan::{DescentSpec, FlightPlan, Gas, Lift};
 
 /// What `calibrate` was asked.
 #[derive(Clone, Debug)]
 pub struct CalibrateOptions {
     pub logs: Vec<PathBuf>,
+    /// How to read the logs given on the command line (format, generic CSV columns).
+    pub log: LogOptions,
     pub plans: Vec<PathBuf>,
     pub flight_list: Option<PathBuf>,
     pub out: PathBuf,
@@ -39,25 +47,226 @@ pub struct CalibrateRun {
     pub text: String,
 }
 
-/// Read one log (EOSS processed CSV).
-pub fn read_log(path: &Path) -> Result<FlightLog> {
-    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path.display(), e))?;
-    let header = text.lines().next().unwrap_or("");
-    if eoss::looks_like_eoss(header) {
-        eoss::read(path)
-    } else {
-        Err(Error::input(
-            path.display(),
-            "line 1",
-            "not an EOSS flight file (calibrate reads EOSS logs, whose fill travels with them; \
-             other logs need a plan each with --plans and a reader of their format)",
-        ))
+/// The columns of a habrisk flight list. `log` is required; the fill columns may be empty where
+/// the log's metadata (EOSS) or the row's `plan` gives the fill.
+pub const LIST_COLUMNS: [&str; 13] = [
+    "log",              // the log file, relative to the list's folder
+    "format",           // csv | gpx | eoss; empty: detected
+    "columns",          // the generic CSV's column names, as --columns (e.g. "time=T,alt=Alt")
+    "plan",             // a plan giving the fill (relative to the list); excludes fill columns
+    "balloon",          // a table type (habrisk balloons), e.g. k1500
+    "balloon_mass_kg",  // envelope mass, kg (else the type's)
+    "burst_diameter_m", // nominal burst diameter, m (else the type's)
+    "gas",              // hydrogen | helium
+    "neck_lift_kg",     // neck lift, kg (payload detached)
+    "gas_mass_kg",      // or the gas mass, kg
+    "payload_kg",       // everything under the balloon, parachute included, kg
+    "parachute",        // a table parachute (habrisk parachutes), e.g. rocketman-12ft
+    "descent_rate_mps", // or the sea-level descent rate, m/s
+];
+
+/// A flight's fill as a list row gives it (all optional: the log may give the rest).
+#[derive(Clone, Debug, Default, PartialEq)]
+struct RowFill {
+    balloon_mass_kg: Option<f64>,
+    burst_diameter_m: Option<f64>,
+    gas: Option<Gas>,
+    neck_lift_kg: Option<f64>,
+    gas_mass_kg: Option<f64>,
+    payload_kg: Option<f64>,
+    /// C_d·A of the named table parachute, m².
+    parachute_drag_area_m2: Option<f64>,
+    descent_rate_mps: Option<f64>,
+}
+
+/// Where a flight's fill comes from.
+#[derive(Clone, Debug)]
+enum FillSource {
+    /// The log itself (EOSS metadata).
+    Log,
+    Plan(PathBuf),
+    Row(Box<RowFill>),
+}
+
+/// One flight to calibrate on: its log, how to read it, its fill, and where it was named (for
+/// messages: the command line, or the list's row).
+#[derive(Clone, Debug)]
+struct FlightSource {
+    log: PathBuf,
+    read: LogOptions,
+    fill: FillSource,
+    /// `(list file, "row N")` when the flight comes from a habrisk flight list.
+    row: Option<(String, String)>,
+}
+
+impl FlightSource {
+    /// `e` with the list row in front when the flight comes from a list.
+    fn at_row(&self, e: Error) -> Error {
+        match &self.row {
+            Some((file, place)) => Error::input(file, place, e.to_string()),
+            None => e,
+        }
     }
+}
+
+/// The flights of a `--flight-list`: a habrisk flight list (its header has a `log` column) or an
+/// EOSS `flightlist.csv`.
+fn flights_of_list(list: &Path) -> Result<Vec<FlightSource>> {
+    let file = list.display().to_string();
+    let text = std::fs::read_to_string(list).map_err(|e| Error::io(&file, e))?;
+    let mut reader = ::csv::ReaderBuilder::new()
+        .comment(Some(b'#'))
+        .trim(::csv::Trim::All)
+        .flexible(true)
+        .from_reader(text.as_bytes());
+    let headers = reader
+        .headers()
+        .map_err(|e| Error::input(&file, "line 1", format!("unreadable header: {e}")))?
+        .clone();
+    if !headers.iter().any(|h| h == "log") {
+        return Ok(logs_of_eoss_list(list)?
+            .into_iter()
+            .map(|log| FlightSource {
+                log,
+                read: LogOptions::default(),
+                fill: FillSource::Log,
+                row: None,
+            })
+            .collect());
+    }
+    for h in headers.iter() {
+        if !LIST_COLUMNS.contains(&h) {
+            // A misspelt fill column silently ignored would calibrate on the wrong fill.
+            return Err(Error::input(
+                &file,
+                "line 1",
+                format!(
+                    "unknown column `{h}`: a flight list has {}",
+                    LIST_COLUMNS.join(", ")
+                ),
+            ));
+        }
+    }
+    let dir = list.parent().unwrap_or(Path::new(""));
+    let mut flights = Vec::new();
+    for (n, record) in reader.records().enumerate() {
+        let place = format!("row {}", n + 1);
+        let record =
+            record.map_err(|e| Error::input(&file, &place, format!("unreadable row: {e}")))?;
+        if record.iter().all(str::is_empty) {
+            continue;
+        }
+        let cell = |name: &str| -> Option<&str> {
+            headers
+                .iter()
+                .position(|h| h == name)
+                .and_then(|i| record.get(i))
+                .filter(|v| !v.is_empty())
+        };
+        flights.push(flight_of_row(&file, &place, dir, &cell)?);
+    }
+    if flights.is_empty() {
+        return Err(Error::input(&file, "rows", "the list names no flight"));
+    }
+    Ok(flights)
+}
+
+/// One row of a habrisk flight list (`cell` gives its non-empty cells by column name).
+fn flight_of_row<'a>(
+    file: &str,
+    place: &str,
+    dir: &Path,
+    cell: &dyn Fn(&str) -> Option<&'a str>,
+) -> Result<FlightSource> {
+    let bad = |reason: String| Error::input(file, place, reason);
+    let log = dir.join(cell("log").ok_or_else(|| bad("no `log` (the log file)".to_string()))?);
+    let format = match cell("format") {
+        None => None,
+        Some("csv") => Some(LogFormat::Csv),
+        Some("gpx") => Some(LogFormat::Gpx),
+        Some("eoss") => Some(LogFormat::Eoss),
+        Some(other) => {
+            return Err(bad(format!(
+                "format `{other}` is not csv, gpx or eoss (or empty: detected)"
+            )));
+        }
+    };
+    let columns = match cell("columns") {
+        None => ColumnNames::default(),
+        Some(spec) => ColumnNames::parse(spec).map_err(|e| match e {
+            Error::Input { reason, .. } => bad(format!("columns: {reason}")),
+            e => e,
+        })?,
+    };
+    let number = |name: &str| -> Result<Option<f64>> {
+        cell(name)
+            .map(|v| match v.parse::<f64>() {
+                Ok(x) if x.is_finite() && x > 0.0 => Ok(x),
+                _ => Err(bad(format!("{name} `{v}` is not a positive number"))),
+            })
+            .transpose()
+    };
+    let mut fill = RowFill {
+        balloon_mass_kg: number("balloon_mass_kg")?,
+        burst_diameter_m: number("burst_diameter_m")?,
+        neck_lift_kg: number("neck_lift_kg")?,
+        gas_mass_kg: number("gas_mass_kg")?,
+        payload_kg: number("payload_kg")?,
+        descent_rate_mps: number("descent_rate_mps")?,
+        ..RowFill::default()
+    };
+    if let Some(code) = cell("balloon") {
+        let b = crate::physics::balloons::lookup(code).ok_or_else(|| {
+            bad(format!(
+                "unknown balloon `{code}` (habrisk balloons lists the types)"
+            ))
+        })?;
+        fill.balloon_mass_kg = fill.balloon_mass_kg.or(Some(b.mass_kg));
+        fill.burst_diameter_m = fill.burst_diameter_m.or(Some(b.burst_diameter_m));
+    }
+    fill.gas = match cell("gas") {
+        None => None,
+        Some("hydrogen") => Some(Gas::Hydrogen),
+        Some("helium") => Some(Gas::Helium),
+        Some(other) => return Err(bad(format!("gas `{other}` is not hydrogen or helium"))),
+    };
+    if let Some(code) = cell("parachute") {
+        let p = crate::physics::parachutes::lookup(code).ok_or_else(|| {
+            bad(format!(
+                "unknown parachute `{code}` (habrisk parachutes lists the types)"
+            ))
+        })?;
+        fill.parachute_drag_area_m2 = Some(p.drag_area_m2());
+    }
+    if fill.neck_lift_kg.is_some() && fill.gas_mass_kg.is_some() {
+        return Err(bad("give neck_lift_kg or gas_mass_kg, not both".to_string()));
+    }
+    if fill.parachute_drag_area_m2.is_some() && fill.descent_rate_mps.is_some() {
+        return Err(bad(
+            "give parachute or descent_rate_mps, not both".to_string()
+        ));
+    }
+    let fill = match cell("plan") {
+        Some(plan) if fill == RowFill::default() => FillSource::Plan(dir.join(plan)),
+        Some(_) => {
+            return Err(bad(
+                "a row with a plan takes its fill from the plan: leave the fill columns empty"
+                    .to_string(),
+            ));
+        }
+        None => FillSource::Row(Box::new(fill)),
+    };
+    Ok(FlightSource {
+        log,
+        read: LogOptions { format, columns },
+        fill,
+        row: Some((file.to_string(), place.to_string())),
+    })
 }
 
 /// The logs of an EOSS flight list: `<name>.csv` (lower case) beside it, for every flight listed
 /// whose file exists.
-fn logs_of_flight_list(list: &Path) -> Result<Vec<PathBuf>> {
+fn logs_of_eoss_list(list: &Path) -> Result<Vec<PathBuf>> {
     let dir = list.parent().unwrap_or(Path::new(""));
     let logs: Vec<PathBuf> = eoss::flight_list_names(list)?
         .iter()
@@ -68,10 +277,59 @@ fn logs_of_flight_list(list: &Path) -> Result<Vec<PathBuf>> {
         return Err(Error::input(
             list.display(),
             "flights",
-            "no flight of the list has its <name>.csv beside the list",
+            "no flight of the list has its <name>.csv beside the list (a habrisk flight list \
+             needs a `log` column)",
         ));
     }
     Ok(logs)
+}
+
+/// A list row's fill in place of the log's (where the row gives it). Every quantity the fit
+/// needs must come from the row or the log; the first missing one is named with the row.
+fn fill_from_row(log: &mut FlightLog, row: &RowFill, file: &str, place: &str) -> Result<()> {
+    let f = &mut log.fill;
+    let set = |slot: &mut Option<f64>, x: Option<f64>| {
+        if x.is_some() {
+            *slot = x;
+        }
+    };
+    set(&mut f.balloon_mass_kg, row.balloon_mass_kg);
+    if let Some(m) = row.balloon_mass_kg {
+        f.balloon_size_g = Some(m * 1000.0);
+    }
+    set(&mut f.neckload_kg, row.payload_kg);
+    if row.gas.is_some() {
+        f.gas = row.gas;
+    }
+    let missing = |what: &str| {
+        Error::input(
+            file,
+            place,
+            format!("no {what}, and the log does not give it"),
+        )
+    };
+    let mass = f
+        .balloon_mass_kg
+        .ok_or_else(|| missing("balloon or balloon_mass_kg"))?;
+    f.neckload_kg.ok_or_else(|| missing("payload_kg"))?;
+    let gas = f.gas.ok_or_else(|| missing("gas"))?;
+    set(&mut f.neck_lift_kg, row.neck_lift_kg);
+    if let Some(kg) = row.gas_mass_kg {
+        f.neck_lift_kg = Some(neck_lift_from_gas_mass_kg(GasProperties::of(gas), kg, mass));
+    }
+    f.neck_lift_kg
+        .ok_or_else(|| missing("neck_lift_kg or gas_mass_kg"))?;
+    if row.burst_diameter_m.is_none() && f.balloon_size_g.is_none() {
+        return Err(missing("burst_diameter_m or balloon"));
+    }
+    if row.parachute_drag_area_m2.is_none()
+        && row.descent_rate_mps.is_none()
+        && f.parachute_name.is_none()
+        && f.parachute_diameter_m.is_none()
+    {
+        return Err(missing("parachute or descent_rate_mps"));
+    }
+    Ok(())
 }
 
 /// The plan's fill in place of the log's.
@@ -106,37 +364,108 @@ fn fill_from_plan(log: &mut FlightLog, plan: &FlightPlan) -> Result<Option<f64>>
     Ok(diameter)
 }
 
+/// The case of a flight flown with its plan's fill.
+fn case_with_plan(log: FlightLog, plan_path: &Path) -> Result<FlightCase> {
+    let mut log = log;
+    let plan = FlightPlan::load(plan_path)?;
+    let diameter = fill_from_plan(&mut log, &plan)?;
+    let mut case = FlightCase::from_log_with_nominal(log, diameter)?;
+    if let Some(DescentSpec::BallisticCoefficient { m2_per_kg }) = plan.descent {
+        // The plan's BC holds the shipped parachute factor when it names a type.
+        let factor = if plan.parachute_type.is_some() {
+            plan.calibration.parachute_drag_factor
+        } else {
+            1.0
+        };
+        case.parachute_drag_area_m2 = m2_per_kg * case.payload_mass_kg / factor;
+    }
+    if let Some(DescentSpec::SeaLevelRate { mps }) = plan.descent {
+        let bc = crate::physics::descent::ballistic_coefficient_from_sea_level_rate(mps);
+        case.parachute_drag_area_m2 = bc * case.payload_mass_kg;
+    }
+    Ok(case)
+}
+
+/// Read one flight's log and make its case with its fill.
+fn case_of(src: &FlightSource) -> Result<FlightCase> {
+    let log = read_log(&src.log, &src.read).map_err(|e| src.at_row(e))?;
+    match &src.fill {
+        FillSource::Log => FlightCase::from_log(log),
+        FillSource::Plan(plan) => case_with_plan(log, plan).map_err(|e| src.at_row(e)),
+        FillSource::Row(row) => {
+            let mut log = log;
+            let (file, place) = src.row.clone().unwrap_or_default();
+            fill_from_row(&mut log, row, &file, &place)?;
+            let mut case = FlightCase::from_log_with_nominal(log, row.burst_diameter_m)
+                .map_err(|e| src.at_row(e))?;
+            if let Some(area) = row.parachute_drag_area_m2 {
+                case.parachute_drag_area_m2 = area;
+            }
+            if let Some(mps) = row.descent_rate_mps {
+                let bc = crate::physics::descent::ballistic_coefficient_from_sea_level_rate(mps);
+                case.parachute_drag_area_m2 = bc * case.payload_mass_kg;
+            }
+            Ok(case)
+        }
+    }
+}
+
+/// The flights asked for: `--flight-list`, or the logs (each with its plan under `--plans`).
+fn flights_asked(opts: &CalibrateOptions) -> Result<Vec<FlightSource>> {
+    match (&opts.flight_list, opts.logs.is_empty()) {
+        (Some(list), true) => {
+            if !opts.plans.is_empty() {
+                return Err(Error::input(
+                    "command line",
+                    "--plans",
+                    "a flight list names each flight's plan in its `plan` column: drop --plans",
+                ));
+            }
+            flights_of_list(list)
+        }
+        (None, false) => {
+            if !opts.plans.is_empty() && opts.plans.len() != opts.logs.len() {
+                return Err(Error::input(
+                    "command line",
+                    "--plans",
+                    format!(
+                        "{} plans for {} logs: give one plan per log, in the same order",
+                        opts.plans.len(),
+                        opts.logs.len()
+                    ),
+                ));
+            }
+            Ok(opts
+                .logs
+                .iter()
+                .enumerate()
+                .map(|(i, log)| FlightSource {
+                    log: log.clone(),
+                    read: opts.log.clone(),
+                    fill: match opts.plans.get(i) {
+                        Some(p) => FillSource::Plan(p.clone()),
+                        None => FillSource::Log,
+                    },
+                    row: None,
+                })
+                .collect())
+        }
+        (Some(_), false) => Err(Error::input(
+            "command line",
+            "--flight-list",
+            "give logs or --flight-list, not both",
+        )),
+        (None, true) => Err(Error::input(
+            "command line",
+            "LOG",
+            "give the flight logs, or --flight-list",
+        )),
+    }
+}
+
 /// Run `calibrate`.
 pub fn calibrate(opts: &CalibrateOptions) -> Result<CalibrateRun> {
-    let logs = match (&opts.flight_list, opts.logs.is_empty()) {
-        (Some(list), true) => logs_of_flight_list(list)?,
-        (None, false) => opts.logs.clone(),
-        (Some(_), false) => {
-            return Err(Error::input(
-                "command line",
-                "--flight-list",
-                "give logs or --flight-list, not both",
-            ));
-        }
-        (None, true) => {
-            return Err(Error::input(
-                "command line",
-                "LOG",
-                "give the flight logs, or --flight-list",
-            ));
-        }
-    };
-    if !opts.plans.is_empty() && opts.plans.len() != logs.len() {
-        return Err(Error::input(
-            "command line",
-            "--plans",
-            format!(
-                "{} plans for {} logs: give one plan per log, in the same order",
-                opts.plans.len(),
-                logs.len()
-            ),
-        ));
-    }
+    let flights = flights_asked(opts)?;
     if opts.out.exists() && !opts.force {
         return Err(Error::input(
             opts.out.display(),
@@ -144,34 +473,7 @@ pub fn calibrate(opts: &CalibrateOptions) -> Result<CalibrateRun> {
             "exists already (use --force to replace it)",
         ));
     }
-    let mut cases = Vec::with_capacity(logs.len());
-    for (i, path) in logs.iter().enumerate() {
-        let mut log = read_log(path)?;
-        let case = match opts.plans.get(i) {
-            None => FlightCase::from_log(log)?,
-            Some(plan_path) => {
-                let plan = FlightPlan::load(plan_path)?;
-                let diameter = fill_from_plan(&mut log, &plan)?;
-                let mut case = FlightCase::from_log_with_nominal(log, diameter)?;
-                if let Some(DescentSpec::BallisticCoefficient { m2_per_kg }) = plan.descent {
-                    // The plan's BC holds the shipped parachute factor when it names a type.
-                    let factor = if plan.parachute_type.is_some() {
-                        plan.calibration.parachute_drag_factor
-                    } else {
-                        1.0
-                    };
-                    case.parachute_drag_area_m2 = m2_per_kg * case.payload_mass_kg / factor;
-                }
-                if let Some(DescentSpec::SeaLevelRate { mps }) = plan.descent {
-                    let bc =
-                        crate::physics::descent::ballistic_coefficient_from_sea_level_rate(mps);
-                    case.parachute_drag_area_m2 = bc * case.payload_mass_kg;
-                }
-                case
-            }
-        };
-        cases.push(case);
-    }
+    let cases = flights.iter().map(case_of).collect::<Result<Vec<_>>>()?;
     let names: Vec<&str> = cases.iter().map(|c| c.log.name.as_str()).collect();
     let source = format!(
         "habrisk calibrate on {} flights ({}{})",
