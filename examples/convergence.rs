@@ -2,8 +2,8 @@
 //!
 //! Flies the starter plan `templates/flight.toml` (physical profile, thermal model on, built-in
 //! weather) nominally — no uncertainty — at a daytime (14:00Z) and a night (04:00Z) launch for
-//! dt = 120, 60, 40, 20, 10, 5, 2.5, 1.25 s, and prints landing, burst altitude, flight time and the landing
-//! shift against the next-smaller step (great-circle distance, Haversine, m).
+//! dt = 120, 60, 40, 20, 10, 5, 2.5, 1.25 s, and prints landing, burst altitude, flight time, the landing
+//! shift against the next-smaller step and the distance from the smallest step's landing (great-circle distance, Haversine, m).
 //!
 //! Run: `cargo run --release --example convergence [-- [--plan FILE] DT...]` (another plan,
 //! other steps, largest first).
@@ -87,21 +87,26 @@ fn main() -> habrisk::Result<()> {
             if plan.thermal_enabled { "on" } else { "off" }
         );
         println!(
-            "| dt (s) | landing lat (°N) | landing lon (°E) | burst alt (m) | flight time (s) | shift vs next row (m) | wall (ms) |"
+            "| dt (s) | landing lat (°N) | landing lon (°E) | burst alt (m) | flight time (s) | shift vs next row (m) | from the smallest step (m) | wall (ms) |"
         );
-        println!("|---:|---:|---:|---:|---:|---:|---:|");
+        println!("|---:|---:|---:|---:|---:|---:|---:|---:|");
+        // The smallest step's landing is the converged reference of the study.
+        let finest = rows.last().map(|r| (r.lat, r.lon));
         for (i, r) in rows.iter().enumerate() {
             let shift = rows.get(i + 1).map_or("—".to_string(), |n| {
                 format!("{:.3}", haversine_m(r.lat, r.lon, n.lat, n.lon))
             });
+            let from_finest =
+                finest.map_or(f64::NAN, |(lat, lon)| haversine_m(r.lat, r.lon, lat, lon));
             println!(
-                "| {} | {:.7} | {:.7} | {:.2} | {:.2} | {} | {:.1} |",
+                "| {} | {:.7} | {:.7} | {:.2} | {:.2} | {} | {:.3} | {:.1} |",
                 r.dt,
                 r.lat,
                 r.lon,
                 r.burst_m,
                 r.flight_s,
                 shift,
+                from_finest,
                 r.seconds * 1e3
             );
         }

@@ -80,14 +80,42 @@ fn check_zero_hit_zones(s: &serde_json::Value, members: f64) -> (usize, usize) {
     (go, inconclusive)
 }
 
-/// The one-sided Clopper–Pearson upper bound for one hit in `n`: P(X ≤ 1 | n, u) = level,
-/// solved by bisection (the binomial CDF written out).
-fn one_hit_bound(n: f64, level: f64) -> f64 {
-    let cdf = |u: f64| (1.0 - u).powf(n) + n * u * (1.0 - u).powf(n - 1.0);
+/// P(X ≤ k) for X ~ Binomial(n, u), the terms summed from (1 − u)^n by the ratio
+/// C(n, i+1) u^(i+1) (1−u)^(n−i−1) / (C(n, i) u^i (1−u)^(n−i)) = (n − i)/(i + 1) · u/(1 − u).
+fn binomial_cdf(k: u64, n: u64, u: f64) -> f64 {
+    let mut term = (1.0 - u).powf(n as f64);
+    let mut sum = term;
+    for i in 0..k {
+        term *= (n - i) as f64 / (i + 1) as f64 * u / (1.0 - u);
+        sum += term;
+    }
+    sum
+}
+
+/// The one-sided Clopper–Pearson upper bound for `k` events in `n`: the u with
+/// P(X ≤ k | n, u) = level, by bisection (1 for k = n).
+fn upper_bound(k: u64, n: u64, level: f64) -> f64 {
+    if k >= n {
+        return 1.0;
+    }
+    bisect(|u| binomial_cdf(k, n, u) > level)
+}
+
+/// The one-sided Clopper–Pearson lower bound for `k` events in `n`: the u with
+/// P(X ≥ k | n, u) = 1 − P(X ≤ k − 1) = level (0 for k = 0).
+fn lower_bound(k: u64, n: u64, level: f64) -> f64 {
+    if k == 0 {
+        return 0.0;
+    }
+    bisect(|u| 1.0 - binomial_cdf(k - 1, n, u) < level)
+}
+
+/// The u in 0..1 where `below(u)` turns false (it is true below it).
+fn bisect(below: impl Fn(f64) -> bool) -> f64 {
     let (mut lo, mut hi) = (0.0, 1.0);
     for _ in 0..200 {
         let mid = 0.5 * (lo + hi);
-        if cdf(mid) > level {
+        if below(mid) {
             lo = mid;
         } else {
             hi = mid;
@@ -96,42 +124,98 @@ fn one_hit_bound(n: f64, level: f64) -> f64 {
     0.5 * (lo + hi)
 }
 
-/// README: `habrisk assess templates/flight.toml` → "decision: GO" at its 12 000 members. One
-/// member of the calibrated model's ensemble lands in P-40 (Camp David, 25 km east of the
-/// launch); its bound for one hit, 0.000 60, and the other zones' zero-hit bound
-/// 1 − 0.00625^(1/12000) = 0.000 423 are all below the 0.001 thresholds; exit 0.
+/// The starter plan's member count (`[ensemble] members` in templates/flight.toml) and the
+/// decision the README documents for it.
+const STARTER_MEMBERS: u64 = 12_000;
+const STARTER_DECISION: &str = "GO";
+
+/// README: `habrisk assess templates/flight.toml` → "decision: GO" at its 12 000 members, exit 0.
+/// Whatever the hit counts the run gives (a refit of the calibration moves single members), each
+/// zone's bound is recomputed here from its counts — entries for an airspace, landings for a
+/// no-landing zone, plus the members of unknown fate, counted for the event — and its decision
+/// from the bound and the zone's threshold; the flight's decision must then be the documented one.
+/// On the calibrated law seed 1 puts one member into P-40 (bound 0.000 60) and seeds 2–5 zero to
+/// two; at 12 000 the 0.001 thresholds stay GO up to three hits (bound 0.000 89; four give
+/// 0.001 02), so the decision is not one member away from changing (at 6 000 one hit is
+/// INCONCLUSIVE).
 #[test]
-fn the_starter_plan_on_built_in_weather_is_go_at_its_12000_members() {
-    let dir = tempfile::tempdir().unwrap();
-    let out = dir.path().join("go");
-    let o = assess(&starter(), "12000", &out);
-    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
-    let s = summary(&out);
-    assert_eq!(s["decision"], "GO");
+fn the_starter_plan_on_built_in_weather_is_go_at_its_members() {
+    let text = std::fs::read_to_string(starter()).unwrap();
     assert!(
-        String::from_utf8_lossy(&o.stdout).contains("decision: GO"),
+        text.contains(&format!("members = {STARTER_MEMBERS}")),
+        "the starter plan flies {STARTER_MEMBERS} members"
+    );
+    // The closed forms against each other: zero hits, 1 − level^(1/N).
+    let level = 0.00625f64;
+    let n = STARTER_MEMBERS;
+    let zero = 1.0 - level.powf(1.0 / n as f64);
+    assert!((upper_bound(0, n, level) - zero).abs() < 1e-12);
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("starter");
+    let o = assess(&starter(), &n.to_string(), &out);
+    let s = summary(&out);
+    assert_eq!(s["members"].as_u64(), Some(n));
+    let unknown = s["unknown"]
+        .as_u64()
+        .expect("unknown members in summary.json");
+    let zones = s["zones"].as_array().expect("zones");
+    assert_eq!(zones.len(), 8, "the shipped DC zones");
+    assert_eq!(level, 0.05 / zones.len() as f64);
+    let mut decisions = Vec::new();
+    for z in zones {
+        let id = z["id"].as_str().unwrap_or("?");
+        let event = if z["kind"] == "no_landing" {
+            "landing"
+        } else {
+            "entry"
+        };
+        let k = z[event]["k"].as_u64().expect("k");
+        let upper = upper_bound((k + unknown).min(n), n, level);
+        let lower = lower_bound(k, n, level);
+        let b = z["bound"].as_f64().expect("bound");
+        assert!(
+            (b - upper).abs() < 1e-6 * upper,
+            "{id}: bound {b} vs {upper} for {k} + {unknown} of {n}"
+        );
+        let lb = z["lower_bound"].as_f64().expect("lower bound");
+        assert!(
+            (lb - lower).abs() <= 1e-6 * lower,
+            "{id}: lower bound {lb} vs {lower} for {k} of {n}"
+        );
+        let threshold = z["threshold"].as_f64().expect("threshold");
+        let expected = if upper <= threshold {
+            "GO"
+        } else if lower > threshold {
+            "NO-GO"
+        } else {
+            "INCONCLUSIVE"
+        };
+        eprintln!("{id}: {event} k = {k}, bound {upper:.6} vs {threshold}: {expected}");
+        assert_eq!(z["decision"], expected, "{id}: threshold {threshold}");
+        decisions.push(expected);
+    }
+    let flight = if decisions.iter().all(|d| *d == "GO") {
+        "GO"
+    } else if decisions.contains(&"NO-GO") {
+        "NO-GO"
+    } else {
+        "INCONCLUSIVE"
+    };
+    assert_eq!(s["decision"], flight);
+    assert_eq!(flight, STARTER_DECISION, "the README's decision");
+    // The margin of the documented GO: three hits in 12 000 still bound below 0.001, four do not.
+    assert!(upper_bound(3, n, level) < 0.001 && upper_bound(4, n, level) > 0.001);
+    let code = match flight {
+        "GO" => 0,
+        "NO-GO" => 3,
+        _ => 4,
+    };
+    assert_eq!(o.status.code(), Some(code), "{}", stderr(&o));
+    assert!(
+        String::from_utf8_lossy(&o.stdout).contains(&format!("decision: {flight}")),
         "{}",
         String::from_utf8_lossy(&o.stdout)
     );
-    assert!((1.0 - 0.00625f64.powf(1.0 / 12000.0) - 0.000_423).abs() < 1e-6);
-    let zones = s["zones"].as_array().expect("zones");
-    for z in zones {
-        let id = z["id"].as_str().unwrap_or("?");
-        let k = z["entry"]["k"].as_f64().expect("k");
-        let expected = if k == 0.0 {
-            1.0 - 0.00625f64.powf(1.0 / 12000.0)
-        } else {
-            assert_eq!((id, k), ("p-40", 1.0), "only P-40 is entered, once");
-            one_hit_bound(12000.0, 0.00625)
-        };
-        let b = z["bound"].as_f64().expect("bound");
-        assert!(
-            (b - expected).abs() < 1e-6 * expected,
-            "{id}: bound {b} vs {expected}"
-        );
-        assert_eq!(z["decision"], "GO", "{id}");
-    }
-    assert!((one_hit_bound(12000.0, 0.00625) - 0.000_60).abs() < 1e-5);
 }
 
 /// With 200 members the zero-hit bound is 1 − 0.00625^(1/200) = 0.0251: below only the

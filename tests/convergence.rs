@@ -7,13 +7,16 @@
 //!
 //! Halving only compares the program with itself at two coarse steps; each case is also flown at
 //! the study's smallest step, 1.25 s (docs/convergence.md: converged there to the millimetre), as
-//! the reference, and the default-step landing must lie within what the study's tables report
-//! for 20 s against 1.25 s: 0.088 m by day and 0.668 m at night for the starter, 4.62 m and
-//! 5.71 m for the k50 from the tables' rounded coordinates; measured here 0.091, 0.662, 4.625
-//! and 5.713 m; tolerances 0.1, 0.7, 4.7 and 5.8 m. A forward-Euler position and altitude
-//! update (a wrong integrator that still meets the 50 m halving criterion for the k50) fails all
-//! of them: 152 m by day and 178 m at night for the starter, 15.7 m for the k50 (checked by
-//! making that change in src/flight/integrator.rs).
+//! the reference, and the default-step landing must lie within what the study reports for 20 s
+//! against 1.25 s on the starter's default (EOSS-calibrated) drag law: 0.062 m by day and
+//! 0.719 m at night for the starter, 2.707 m and 3.358 m for the k50; tolerances those figures
+//! with about 10 % margin: 0.07, 0.8, 3.0 and 3.7 m. (On Conner & Arena's law, which the starter
+//! flew before, a forward-Euler position and altitude update — a wrong integrator that still
+//! meets the 50 m halving criterion for the k50 — landed 152 m by day and 178 m at night from the
+//! reference for the starter and 15.7 m for the k50, checked by making that change in
+//! src/flight/integrator.rs: tolerances near the study's figures catch it.) A refit of the
+//! calibration moves these figures: rerun `cargo run --release --example convergence` and the
+//! k50 and GFS plans of docs/convergence.md, and update the tolerances with the tables.
 
 use std::path::Path;
 
@@ -34,6 +37,11 @@ fn starter_plan(launch: &str) -> FlightPlan {
     let mut plan = FlightPlan::load(Path::new("templates/flight.toml")).expect("starter plan");
     plan.launch.time = launch.parse().expect("time");
     assert!(plan.thermal_enabled);
+    // The study is of the default law, the EOSS calibration (the starter names none).
+    assert_eq!(
+        plan.balloon.as_ref().map(|b| b.drag),
+        Some(habrisk::plan::DragChoice::Calibrated)
+    );
     plan
 }
 
@@ -128,17 +136,17 @@ fn check_plan(plan: &FlightPlan, launch: &str, code: &str, tolerance_m: f64) {
 
 #[test]
 fn halving_the_default_step_moves_a_daytime_landing_less_than_50_m() {
-    check("2026-05-02T14:00:00Z", 0.1);
+    check("2026-05-02T14:00:00Z", 0.07);
 }
 
 #[test]
 fn halving_the_default_step_moves_a_night_landing_less_than_50_m() {
-    check("2026-05-02T04:00:00Z", 0.7);
+    check("2026-05-02T04:00:00Z", 0.8);
 }
 
 #[test]
 fn halving_the_default_step_moves_a_small_balloon_landing_less_than_50_m() {
-    for (launch, tolerance_m) in [("2026-05-02T14:00:00Z", 4.7), ("2026-05-02T04:00:00Z", 5.8)] {
+    for (launch, tolerance_m) in [("2026-05-02T14:00:00Z", 3.0), ("2026-05-02T04:00:00Z", 3.7)] {
         check_plan(&small_balloon_plan(launch), launch, "k50", tolerance_m);
     }
 }

@@ -252,7 +252,9 @@ fn plan_unknown_gas_names_the_key() {
 
 #[test]
 fn plan_unknown_drag_model_names_the_key() {
-    let p = physical_plan().replace("drag = \"conner\"", "drag = \"stokes\"");
+    // The starter names no drag law (the default is the EOSS calibration): add a wrong one.
+    let p = physical_plan().replace("[balloon]\n", "[balloon]\ndrag = \"stokes\"\n");
+    assert!(p.contains("drag = \"stokes\""));
     plan_refused(&p, &["balloon.drag", "stokes"]);
 }
 

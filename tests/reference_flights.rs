@@ -195,12 +195,21 @@ fn the_starter_flight_at_the_cusf_drag_rises_at_the_closed_form_rate_and_bursts_
  {
     let path = Path::new("templates/flight.toml");
     let text = std::fs::read_to_string(path).expect("starter plan");
-    assert!(text.contains("drag = \"conner\"") && text.contains("enabled = true"));
+    assert!(text.contains("enabled = true"));
+    // The starter flies the default (calibrated) law; this test sets the CUSF constant itself.
+    assert!(
+        !text.lines().any(|l| l.trim_start().starts_with("drag")),
+        "the starter names no drag law"
+    );
     let text = text
-        .replace("drag = \"conner\"", "drag = 0.25")
+        .replace("[balloon]\n", "[balloon]\ndrag = 0.25\n")
         .replace("enabled = true", "enabled = false");
     let plan = FlightPlan::parse(&text, path).expect("starter plan with C_d 0.25");
     assert!(!plan.thermal_enabled);
+    assert_eq!(
+        plan.balloon.as_ref().map(|b| b.drag),
+        Some(habrisk::plan::DragChoice::Constant(0.25))
+    );
     let weather = load_weather(&plan, &[]).expect("built-in weather");
     let (flight, track) = nominal_flight(&plan, weather.as_ref()).expect("nominal flight");
     assert_eq!(flight.status, FlightStatus::Landed);
