@@ -196,7 +196,8 @@ fn calibrate_recovers_the_drag_burst_and_descent_of_flights_habrisk_flew() {
         String::from_utf8_lossy(&out.stderr)
     );
     let cal = Calibration::load(&dir.path().join("cal.toml")).unwrap();
-    // Drag: both levels of the two-level law find the constant C_d (found: within 1.5 %).
+    eprintln!("recovered: {cal:?}");
+    // Drag: both levels of the two-level law find the constant C_d (found: +1.3 % and −1.7 %).
     // Tolerance 3 %: the fit flies
     // each flight on the sounding its log implies (winds from the GPS drift in 250 m layers,
     // temperature from the logged pressure, the US standard atmosphere for the GPX logs that

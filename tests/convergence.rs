@@ -3,18 +3,18 @@
 //! thermal model on, built-in weather), flown nominally, halving `DEFAULT_TIME_STEP_S` moves the
 //! landing by less than 50 m, for a daytime and a night launch, with the starter's k3000 and with
 //! the smallest balloon of the table. Deterministic (no timing). The same on the real GFS file:
-//! tests/physics_real_data.rs.
+//! tests/convergence_gfs.rs.
 //!
 //! Halving only compares the program with itself at two coarse steps; each case is also flown at
 //! the study's smallest step, 1.25 s (docs/convergence.md: converged there to the millimetre), as
 //! the reference, and the default-step landing must lie within what the study reports for 20 s
 //! against 1.25 s on the starter's default (EOSS-calibrated) drag law: 0.062 m by day and
 //! 0.719 m at night for the starter, 2.707 m and 3.358 m for the k50; tolerances those figures
-//! with about 10 % margin: 0.07, 0.8, 3.0 and 3.7 m. (On Conner & Arena's law, which the starter
-//! flew before, a forward-Euler position and altitude update — a wrong integrator that still
-//! meets the 50 m halving criterion for the k50 — landed 152 m by day and 178 m at night from the
-//! reference for the starter and 15.7 m for the k50, checked by making that change in
-//! src/flight/integrator.rs: tolerances near the study's figures catch it.) A refit of the
+//! with about 10 % margin: 0.07, 0.8, 3.0 and 3.7 m. A forward-Euler position and altitude
+//! update (a wrong integrator; on Conner's law it still met the 50 m halving criterion for the
+//! k50) fails them: 253 m by day and 315 m at night from the reference for the starter, 9.8 m for
+//! the k50 by day, 404 m on GFS by day (tests/convergence_gfs.rs), checked 2026-12-17 by making
+//! that change in src/flight/integrator.rs (`out[i] += h * k1[i]` for the RK4 sum). A refit of the
 //! calibration moves these figures: rerun `cargo run --release --example convergence` and the
 //! k50 and GFS plans of docs/convergence.md, and update the tolerances with the tables.
 
