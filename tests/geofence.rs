@@ -715,6 +715,38 @@ fn a_multipolygon_zone() {
 }
 
 #[test]
+fn one_segment_through_both_parts_of_a_zone_enters_at_the_first_part_it_meets() {
+    // The same two squares (0–0.01° and 0.02–0.03° of longitude), crossed by one segment at
+    // 0.001°/s along 0.005°N. Eastbound from −0.005°: the west part is met at t = 5 s (lon 0),
+    // the east part only at t = 25 s. Westbound from 0.035°: the east part at t = 5 s (lon
+    // 0.03). Whichever order the index yields the parts in, one of the two directions meets
+    // the later part first, so keeping the earliest entry is checked both ways.
+    let f = r#"{"type":"Feature","properties":{"id":"two","kind":"restricted_airspace"},
+      "geometry":{"type":"MultiPolygon","coordinates":[
+        [[[0,0],[0.01,0],[0.01,0.01],[0,0.01],[0,0]]],
+        [[[0.02,0],[0.03,0],[0.03,0.01],[0.02,0.01],[0.02,0]]]]}}"#;
+    let set = zones(f);
+    for (from, to, lon, t) in [(-0.005, 0.035, 0.0, 5.0), (0.035, -0.005, 0.03, 5.0)] {
+        let ev = run(
+            &set,
+            &[pt(0.0, from, 0.005, 1000.0), pt(40.0, to, 0.005, 1000.0)],
+        );
+        assert_eq!(ev.entries.len(), 1, "{from} → {to}");
+        let e = &ev.entries[0];
+        assert!(
+            (e.lon_deg - lon).abs() < 1e-9,
+            "{from} → {to}: entered at {}",
+            e.lon_deg
+        );
+        assert!(
+            (e.time_unix_s - t).abs() < 1e-6,
+            "{from} → {to}: at {} s",
+            e.time_unix_s
+        );
+    }
+}
+
+#[test]
 fn a_zone_set_without_zones_is_refused_rather_than_a_silent_go() {
     let dir = tempfile::tempdir().unwrap();
     let f = dir.path().join("empty.geojson");

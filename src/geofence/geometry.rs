@@ -156,6 +156,17 @@ mod tests {
     }
 
     #[test]
+    fn a_meridian_and_a_short_edge_get_no_vertices() {
+        // A meridian is a great circle: the edge 40°N → 50°N along 0° is its own great circle
+        // and needs no vertex. An edge of 0.03° of longitude along 60°N is 111 320 · cos 60° ·
+        // 0.03 = 1 670 m long, under the 2 km below which no edge is bisected (at the equator's
+        // scale, 3 340 m, it would be).
+        for edge in [[[0.0, 40.0], [0.0, 50.0]], [[10.0, 60.0], [10.03, 60.0]]] {
+            assert_eq!(densify_ring(&edge), edge.to_vec());
+        }
+    }
+
+    #[test]
     fn long_edges_follow_the_great_circle() {
         // An east-west edge along 45°N over 20° of longitude: the great circle bulges poleward
         // (its vertex is at 45.44°N by Napier's rules: tan φ_max = tan 45° / cos 10°).
