@@ -33,3 +33,57 @@ fn a_latex_law_whose_drag_rises_through_the_transition_has_its_root_on_the_linea
     assert!((t.speed_mps - w).abs() < 1e-10, "w {}", t.speed_mps);
     assert!((t.cd - cd).abs() < 1e-12, "C_d {}", t.cd);
 }
+
+/// At the J2000.0 epoch itself (JD 2451545.0 = Unix 946 728 000 s, so Julian centuries t = 0
+/// exactly) the ephemeris is finite and continuous: within the one-second change of its
+/// neighbours. The obliquity polynomial (Meeus eq 22.2, ε₀ = 23°26′21.448″ − 46.815″ t −
+/// 0.000 59″ t² + 0.001 813″ t³) is a polynomial, so nothing may blow up at t = 0.
+/// (Caught: `sun.rs:92` `0.000 59 − t · 0.001 813` → `0.000 59 / t · 0.001 813`, NaN at t = 0 —
+/// elsewhere it moves ε by under 1e-8°.)
+#[test]
+fn the_ephemeris_is_finite_and_continuous_at_the_j2000_epoch() {
+    use habrisk::physics::sun::solar_ephemeris;
+    let j2000_unix_s = (2_451_545.0 - 2_440_587.5) * 86_400.0;
+    assert_eq!(j2000_unix_s, 946_728_000.0);
+    let at = solar_ephemeris(j2000_unix_s);
+    let (before, after) = (
+        solar_ephemeris(j2000_unix_s - 1.0),
+        solar_ephemeris(j2000_unix_s + 1.0),
+    );
+    for (name, x, lo, hi) in [
+        (
+            "declination",
+            at.declination_rad,
+            before.declination_rad,
+            after.declination_rad,
+        ),
+        (
+            "sin δ",
+            at.sin_declination,
+            before.sin_declination,
+            after.sin_declination,
+        ),
+        (
+            "distance",
+            at.distance_au,
+            before.distance_au,
+            after.distance_au,
+        ),
+        (
+            "equation of time",
+            at.equation_of_time_min,
+            before.equation_of_time_min,
+            after.equation_of_time_min,
+        ),
+    ] {
+        assert!(x.is_finite(), "{name} at J2000.0: {x}");
+        let (lo, hi) = (lo.min(hi), lo.max(hi));
+        assert!(
+            x >= lo - 1e-12 && x <= hi + 1e-12,
+            "{name}: {x} not within [{lo}, {hi}]"
+        );
+    }
+    // Early January: the Sun near −23° declination, the Earth near perihelion (0.983 AU).
+    assert!((at.declination_rad.to_degrees() + 23.0).abs() < 0.1);
+    assert!((at.distance_au - 0.9833).abs() < 0.001);
+}
