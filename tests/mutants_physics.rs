@@ -87,3 +87,49 @@ fn the_ephemeris_is_finite_and_continuous_at_the_j2000_epoch() {
     assert!((at.declination_rad.to_degrees() + 23.0).abs() < 0.1);
     assert!((at.distance_au - 0.9833).abs() < 0.001);
 }
+
+/// The gas's relaxation rate λ_g = −(∂Q̇_cg/∂T_g)/(c_p m_g) − ((γ − 1)/γ)(dp/dt)/p with
+/// dp/dt = −ρ g w (hydrostatic), by hand for 2 kg of helium (c_p = 5/2 · R*/M = 2.5 · 8314.32 /
+/// 4.002 602 = 5 193.07 J/(kg·K), γ = 5/3 so (γ − 1)/γ = 0.4) at sea level (ISA ρ = 1.225 kg/m³,
+/// p = 101 325 Pa, g = 9.806 65 m/s²): ascending at 5 m/s the adiabatic part is 0.4 · 1.225 ·
+/// 9.806 65 · 5 / 101 325 = 2.3713e-4 /s (expansion cools the gas faster the warmer it is), a
+/// conduction slope of −20 W/K adds 20 / (5 193.07 · 2) = 1.9256e-3 /s, and descending at 5 m/s
+/// the adiabatic part changes sign. (Caught: `thermal.rs:525` `− (γ−1)/γ …` → `+`, which the
+/// exponential integrator absorbs in its remainder, so no flight moved.)
+#[test]
+fn the_gas_relaxation_rate_has_the_adiabatic_term_with_its_sign() {
+    use habrisk::physics::gas::HELIUM;
+    use habrisk::physics::thermal::{ThermalSlopes, gas_relaxation_rate_per_s};
+    use habrisk::weather::AirState;
+    let air = AirState {
+        wind_east_mps: 0.0,
+        wind_north_mps: 0.0,
+        temperature_k: 288.15,
+        pressure_pa: 101_325.0,
+        density_kg_m3: 1.225,
+    };
+    let slopes = |conduction_w_per_k: f64| ThermalSlopes {
+        net_to_film_per_film_w_per_k: -1.0,
+        to_gas_per_gas_w_per_k: conduction_w_per_k,
+    };
+    let cp: f64 = 2.5 * 8314.32 / 4.002_602;
+    assert!((cp - 5193.07).abs() < 0.01, "c_p {cp}");
+    let adiabatic: f64 = 0.4 * 1.225 * 9.806_65 * 5.0 / 101_325.0;
+    assert!((adiabatic - 2.3713e-4).abs() < 1e-8, "{adiabatic}");
+    let conduction: f64 = 20.0 / (cp * 2.0);
+    assert!((conduction - 1.9256e-3).abs() < 1e-7, "{conduction}");
+    for (slope, w, expected) in [
+        (0.0, 5.0, adiabatic),
+        (-20.0, 0.0, conduction),
+        (-20.0, 5.0, conduction + adiabatic),
+        (-20.0, -5.0, conduction - adiabatic),
+        // Descending with no conduction the rate would be negative: held at 0.
+        (0.0, -5.0, 0.0),
+    ] {
+        let got = gas_relaxation_rate_per_s(&slopes(slope), &HELIUM, 2.0, &air, w);
+        assert!(
+            (got - expected).abs() < 1e-12,
+            "slope {slope} W/K, w {w} m/s: λ_g {got} vs {expected}"
+        );
+    }
+}
