@@ -3,9 +3,10 @@
 //! expected value from the input it wrote or from a hand calculation, not from the program.
 
 use chrono::{TimeZone, Utc};
+use habrisk::weather::Weather;
 use habrisk::weather::cube::CropRegion;
 use habrisk::weather::grib::load_gfs;
-use habrisk::weather::grib_writer::{GridSpec, standard_atmosphere_run};
+use habrisk::weather::grib_writer::{Field, GridSpec, Level, Parameter, standard_atmosphere_run};
 
 fn region(lon_min_deg: f64, lon_max_deg: f64) -> CropRegion {
     CropRegion {
@@ -83,4 +84,52 @@ fn the_cube_keeps_the_written_levels_and_node_values() {
     }
     assert_eq!(cube.node(2, 0, 0, 0, 1), None, "a third forecast hour");
     assert_eq!(cube.node(0, 0, 0, 3, 1), None, "a fourth level");
+}
+
+/// Ground temperature written at forecast hours 0, 3 and 6 as 290, 299 and 326 K (290 + h²) is
+/// linear in time between its valid times: at hour 1.5 (290 + 299)/2 = 294.5 K, at hour 4.5
+/// (299 + 326)/2 = 312.5 K, and held at 326 K after hour 6 (the cube's coverage ends there).
+/// (Caught: `cube.rs:735` the earlier field of the interval read at offset `k · n2` → `k / n2`,
+/// which is the same for the first interval and read hour 0 for the second: 308 K.)
+#[test]
+fn a_surface_series_of_three_times_is_linear_within_each_interval() {
+    let dir = tempfile::tempdir().unwrap();
+    let run = Utc.with_ymd_and_hms(2026, 5, 1, 18, 0, 0).unwrap();
+    let t_of = |hours: f64| run.timestamp() as f64 + hours * 3600.0;
+    let grid = GridSpec {
+        ni: 3,
+        nj: 3,
+        lat_first_deg: 40.0,
+        lon_first_deg: 280.0,
+        dlat_deg: -1.0,
+        dlon_deg: 1.0,
+    };
+    let levels = [100_000.0, 50_000.0, 20_000.0];
+    let mut w = standard_atmosphere_run(run, &grid, &[0, 3, 6], &levels, 10.0, 0.0).unwrap();
+    for h in [0u32, 3, 6] {
+        let tg = Field {
+            parameter: Parameter::TMP,
+            level: Level::Ground,
+            forecast_hours: h,
+            values: vec![290.0 + f64::from(h * h); 9],
+        };
+        w.add_message(run, &grid, &[tg]).unwrap();
+    }
+    let path = dir.path().join("sfc.grib2");
+    w.write_to(&path).unwrap();
+    let wx = load_gfs(&[path], None, None).unwrap();
+    for (hours, expected_k) in [
+        (0.0, 290.0),
+        (1.5, 294.5),
+        (3.0, 299.0),
+        (4.5, 312.5),
+        (6.0, 326.0),
+    ] {
+        let s = wx.surface(t_of(hours), 39.0, -79.0).unwrap();
+        let got = s.ground_temperature_k.expect("ground temperature written");
+        assert!(
+            (got - expected_k).abs() < 0.01,
+            "hour {hours}: {got} K vs {expected_k} K"
+        );
+    }
 }
