@@ -747,6 +747,61 @@ fn one_segment_through_both_parts_of_a_zone_enters_at_the_first_part_it_meets() 
 }
 
 #[test]
+fn a_point_level_with_a_vertex_is_inside_by_the_half_open_rule() {
+    // A pentagon (0,0) (2,0) (3,0.5) (2,1) (0,1): the ray east from a point at 0.5°N passes
+    // through the vertex (3, 0.5) where an edge rising to it meets one rising from it. The
+    // half-open rule (an edge counts when one end is strictly above the ray, the other not)
+    // counts that crossing once, so points at 0.5°N west of the vertex are inside and east of
+    // it outside — by construction of the polygon, not by the program.
+    let f = r#"{"type":"Feature","properties":{"id":"pent","kind":"no_landing"},
+      "geometry":{"type":"Polygon","coordinates":[[[0,0],[2,0],[3,0.5],[2,1],[0,1],[0,0]]]}}"#;
+    let set = zones(f);
+    let index = ZoneIndex::new(&set);
+    for lon in [0.5, 1.0, 2.5, 2.9] {
+        assert!(
+            index.footprint_contains(0, lon, 0.5),
+            "{lon}°E, 0.5°N is inside"
+        );
+    }
+    assert!(
+        !index.footprint_contains(0, 3.5, 0.5),
+        "3.5°E, 0.5°N is outside"
+    );
+}
+
+#[test]
+fn a_segment_across_the_antimeridian_is_the_short_way_round() {
+    // 179.9°E → 179.9°W is 0.2° of longitude across the antimeridian, not 359.8° through
+    // Greenwich: a zone at 0–1°E on the same parallel is never entered, in either direction.
+    let set = zones(&square("greenwich", 0.0, 0.0, 1.0, SFC, UNL));
+    for (from, to) in [(179.9, -179.9), (-179.9, 179.9)] {
+        let ev = run(
+            &set,
+            &[pt(0.0, from, 0.5, 1000.0), pt(60.0, to, 0.5, 1000.0)],
+        );
+        assert!(ev.entries.is_empty(), "{from} → {to}: {:?}", ev.entries);
+    }
+}
+
+#[test]
+fn a_path_that_only_touches_a_zone_edge_enters_it() {
+    // The footprint is closed: a path that comes up to the west edge of the square at 0°E
+    // (point 2 exactly on it) and turns away enters at that point, t = 30 s.
+    let set = zones(&square("touched", 0.0, 0.0, 1.0, SFC, UNL));
+    let ev = run(
+        &set,
+        &[
+            pt(0.0, -0.01, 0.5, 1000.0),
+            pt(30.0, 0.0, 0.5, 1000.0),
+            pt(60.0, -0.01, 0.6, 1000.0),
+        ],
+    );
+    assert_eq!(ev.entries.len(), 1, "{:?}", ev.entries);
+    assert!((ev.entries[0].time_unix_s - 30.0).abs() < 1e-9);
+    assert_eq!(ev.entries[0].lon_deg, 0.0);
+}
+
+#[test]
 fn a_zone_set_without_zones_is_refused_rather_than_a_silent_go() {
     let dir = tempfile::tempdir().unwrap();
     let f = dir.path().join("empty.geojson");
