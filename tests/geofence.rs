@@ -802,6 +802,51 @@ fn a_path_that_only_touches_a_zone_edge_enters_it() {
 }
 
 #[test]
+fn a_landing_given_beyond_the_antimeridian_is_the_same_place() {
+    // A longitude and the same longitude ± 360° are one place: a landing reported as
+    // −189.5° (= 170.5°E) is in a zone at 170–171°E, one reported as 189.5° (= −170.5°) in a
+    // zone at 171–170°W.
+    let east = zones(&square("east", 170.0, 0.0, 1.0, SFC, UNL));
+    let west = zones(&square("west", -171.0, 0.0, 1.0, SFC, UNL));
+    for (set, lon) in [(&east, -189.5), (&west, 189.5)] {
+        let index = ZoneIndex::new(set);
+        let mut tr = index.tracker();
+        tr.landing(&pt(0.0, lon, 0.5, 0.0));
+        assert_eq!(tr.finish().landed_in, vec![0], "landing at {lon}");
+    }
+}
+
+#[test]
+fn limits_at_their_bounds_load_and_beyond_them_are_refused() {
+    // A circle's radius must be > 0 and ≤ 5 000 km; a vertical limit may reach 100 km but
+    // not exceed it ("above 100 km: a unit mistake?").
+    let circle = |r: &str| {
+        format!(
+            r#"{{"type":"Feature","properties":{{"id":"z1","kind":"no_landing","radius_m":{r}}},
+            "geometry":{{"type":"Point","coordinates":[-76.9,39.0]}}}}"#
+        )
+    };
+    for r in ["0", "-5", "5000000.5"] {
+        let msg = load_err(&circle(r));
+        assert!(msg.contains("radius_m"), "radius {r}: {msg}");
+    }
+    assert_eq!(zones(&circle("5000000")).zones.len(), 1);
+    let upper = |v: &str| {
+        square(
+            "z1",
+            0.0,
+            0.0,
+            0.01,
+            SFC,
+            &format!(r#"{{"value":{v},"uom":"m","ref":"MSL"}}"#),
+        )
+    };
+    assert_eq!(zones(&upper("100000")).zones.len(), 1);
+    let msg = load_err(&upper("100000.5"));
+    assert!(msg.contains("above 100 km"), "{msg}");
+}
+
+#[test]
 fn a_zone_set_without_zones_is_refused_rather_than_a_silent_go() {
     let dir = tempfile::tempdir().unwrap();
     let f = dir.path().join("empty.geojson");
