@@ -847,6 +847,18 @@ fn limits_at_their_bounds_load_and_beyond_them_are_refused() {
 }
 
 #[test]
+fn rfc3339_times_keep_their_fraction_of_a_second_and_offset() {
+    use habrisk::geofence::schema::parse_rfc3339;
+    // 2026-05-01T18:00:00Z is 20 574 days and 18 h after 1970-01-01: 1 777 658 400 s.
+    let t0 = 20_574.0 * 86_400.0 + 18.0 * 3600.0;
+    assert_eq!(t0, 1_777_658_400.0);
+    assert_eq!(parse_rfc3339("2026-05-01T18:00:00Z"), Some(t0));
+    assert_eq!(parse_rfc3339("2026-05-01T18:00:00.25Z"), Some(t0 + 0.25));
+    assert_eq!(parse_rfc3339("2026-05-01T20:00:00.5+02:00"), Some(t0 + 0.5));
+    assert_eq!(parse_rfc3339("yesterday"), None);
+}
+
+#[test]
 fn a_zone_set_without_zones_is_refused_rather_than_a_silent_go() {
     let dir = tempfile::tempdir().unwrap();
     let f = dir.path().join("empty.geojson");
