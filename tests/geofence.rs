@@ -859,6 +859,27 @@ fn rfc3339_times_keep_their_fraction_of_a_second_and_offset() {
 }
 
 #[test]
+fn an_intersection_is_open_at_an_end_where_either_interval_is_open() {
+    use habrisk::geofence::vertical::ParamInterval;
+    let iv = |lo, hi, lo_open, hi_open| ParamInterval {
+        lo,
+        hi,
+        lo_open,
+        hi_open,
+    };
+    // [0.2, 0.6] ∩ (0.2, 0.6) = (0.2, 0.6), whichever is asked; [0.6, 0.6] ∩ [0, 0.6) holds no
+    // point, [0.6, 0.6] ∩ [0, 0.6] holds s = 0.6 (the set identities, not the program).
+    let (closed, open) = (iv(0.2, 0.6, false, false), iv(0.2, 0.6, true, true));
+    assert_eq!(closed.intersect(&open), open);
+    assert_eq!(open.intersect(&closed), open);
+    let point = iv(0.6, 0.6, false, false);
+    assert!(point.intersect(&iv(0.0, 0.6, false, true)).is_empty());
+    assert!(iv(0.0, 0.6, false, true).intersect(&point).is_empty());
+    assert!(!point.intersect(&iv(0.0, 0.6, false, false)).is_empty());
+    assert!(point.intersect(&iv(0.6, 1.0, true, false)).is_empty());
+}
+
+#[test]
 fn a_zone_set_without_zones_is_refused_rather_than_a_silent_go() {
     let dir = tempfile::tempdir().unwrap();
     let f = dir.path().join("empty.geojson");
