@@ -133,3 +133,24 @@ fn the_gas_relaxation_rate_has_the_adiabatic_term_with_its_sign() {
         );
     }
 }
+
+/// Meeus (1998) Example 25.a, 1992 October 13.0 (JDE 2 448 908.5, read here as UT: the program
+/// takes UT for TD), the low-accuracy method habrisk implements: apparent declination
+/// −7.785 07°, R = 0.997 66 AU, printed to those digits. At the printed precision the nutation
+/// in longitude (−0.004 78° sin Ω) and in obliquity (+0.002 56° cos Ω, Ω = 125.04° − 1 934.136° T
+/// = 264.65°) are both visible: together they move δ by about 0.0009°.
+/// (Caught: `sun.rs:88` `125.04 − 1934.136 T` → `125.04 / 1934.136 · T`, Ω ≈ 0, which the
+/// 0.003° tolerance of the module's own test let through.)
+#[test]
+fn meeus_example_25a_to_its_printed_digits() {
+    use habrisk::physics::sun::solar_ephemeris;
+    let jde = 2_448_908.5;
+    let e = solar_ephemeris((jde - 2_440_587.5) * 86_400.0);
+    let dec = e.declination_rad.to_degrees();
+    assert!((dec - -7.785_07).abs() < 1e-5, "δ {dec}°");
+    assert!(
+        (e.distance_au - 0.997_66).abs() < 1e-5,
+        "R {}",
+        e.distance_au
+    );
+}
