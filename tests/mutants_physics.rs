@@ -154,3 +154,27 @@ fn meeus_example_25a_to_its_printed_digits() {
         e.distance_au
     );
 }
+
+/// Morrison's fit (2013, eq 8.83) tends to Stokes' C_d = 24/Re as Re → 0 (Stokes 1851): at Re =
+/// 0.01 its other terms add 0.0052 + 0.147 to 2 400, 6e-5 of it. So a sphere of r = 0.1 mm in
+/// air (ρ = 1.2 kg/m³, μ = 1.8e-5 Pa·s) pulled by Stokes' drag at w = Re μ / (2 ρ r) = 7.5e-4 m/s,
+/// F = 6 π μ r w = 2.545e-11 N, falls at that speed to 1e-4. This is the branch where the
+/// solver's starting bracket (C_d between 0.05 and 1) must be widened downwards: C_d > 1 below
+/// Re ≈ 100.
+/// (Caught: `drag.rs:346` the widening loop `while g(a) > 0` → `< 0`, which left the bracket
+/// without the root and fell back to the constant-C_d guess, Re ≈ 0.07.)
+#[test]
+fn a_morrison_sphere_in_the_stokes_regime_falls_at_the_stokes_speed() {
+    let (rho, mu, r): (f64, f64, f64) = (1.2, 1.8e-5, 1.0e-4);
+    let w_stokes = 0.01 * mu / (2.0 * rho * r);
+    assert!((w_stokes - 7.5e-4).abs() < 1e-12);
+    let force_n = 6.0 * PI * mu * r * w_stokes;
+    assert!((force_n - 2.545e-11).abs() < 1e-14, "{force_n}");
+    let t = terminal_speed(DragModel::Morrison, 1.0, force_n, rho, r, PI * r * r, mu);
+    assert!(
+        (t.speed_mps / w_stokes - 1.0).abs() < 1e-4,
+        "w {} vs Stokes {w_stokes}",
+        t.speed_mps
+    );
+    assert!((t.reynolds - 0.01).abs() < 1e-6, "Re {}", t.reynolds);
+}
