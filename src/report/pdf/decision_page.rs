@@ -208,8 +208,12 @@ pub(super) fn decision_pages(data: &ReportData) -> Vec<Canvas> {
             // The full id on its own line, the numbers on the next.
             f.line(MARGIN, BuiltinFont::Courier, size, BLACK, &z.id);
         }
-        let thr = format!("{:.4}", z.threshold);
-        let bound = format!("{:.4}/{:.4}", z.lower_bound, z.bound);
+        let thr = super::fmt_prob(z.threshold);
+        let bound = format!(
+            "{}/{}",
+            super::fmt_prob(z.lower_bound),
+            super::fmt_prob(z.bound)
+        );
         table_row(
             &mut f,
             [

@@ -70,7 +70,18 @@ fn decision_colour(d: Decision) -> Rgb3 {
 }
 
 fn fmt_est(e: &EventEstimate) -> String {
-    format!("{:.4} [{:.4}, {:.4}]", e.p, e.lo, e.hi)
+    format!("{} [{}, {}]", fmt_prob(e.p), fmt_prob(e.lo), fmt_prob(e.hi))
+}
+
+/// A probability in six characters: four decimals from 0.001 up, two significant digits below
+/// ("6.0e-4"), so that a small non-zero bound or threshold never reads as "0.0000" (a 1e-5
+/// threshold did).
+pub(super) fn fmt_prob(p: f64) -> String {
+    if p == 0.0 || p.abs() >= 1e-3 || !p.is_finite() {
+        format!("{p:.4}")
+    } else {
+        format!("{p:.1e}")
+    }
 }
 
 fn fmt_latlon(lat: f64, lon: f64) -> String {
@@ -213,6 +224,17 @@ fn fix_document_id(mut bytes: Vec<u8>) -> crate::Result<Vec<u8>> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn small_probabilities_keep_their_digits() {
+        assert_eq!(fmt_prob(0.0), "0.0000");
+        assert_eq!(fmt_prob(0.0123), "0.0123");
+        assert_eq!(fmt_prob(0.001), "0.0010");
+        // The starter's P-40 one-hit bound and a 1e-5 threshold: not "0.0006" and "0.0000".
+        assert_eq!(fmt_prob(0.000_604), "6.0e-4");
+        assert_eq!(fmt_prob(1e-5), "1.0e-5");
+        assert_eq!(fmt_prob(1.0), "1.0000");
+    }
 
     #[test]
     fn helvetica_width_of_known_strings() {
