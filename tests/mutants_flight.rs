@@ -80,3 +80,39 @@ fn events_inside_a_step_carry_the_time_of_the_event() {
         );
     }
 }
+
+/// A model that does not integrate the gas and film temperatures (rates 0, the default
+/// `temperatures_k`) reports the state's: the launch values, 288 K gas and 280 K film, at every
+/// point of the track, in that order.
+/// (Caught: `flight/mod.rs:80` the default `temperatures_k` → (−1, 1).)
+#[test]
+fn a_model_without_thermal_rates_reports_the_launch_temperatures() {
+    let weather = BuiltinWeather::new("midlatitude", 150.0).expect("built-in profile");
+    let setup = FlightSetup {
+        weather: &weather,
+        wind: &NoPerturbation,
+        launch_unix_s: 1.777e9,
+        time_step_s: 20.0,
+        max_duration_s: 20_000.0,
+    };
+    let start = FlightState {
+        t_s: 0.0,
+        lat_deg: 39.0,
+        lon_deg: -77.0,
+        alt_m: 150.0,
+        gas_temperature_k: 288.0,
+        film_temperature_k: 280.0,
+    };
+    let ascent = ConstantAscent {
+        ascent_rate_mps: 5.0,
+        burst_altitude_m: 5_000.0,
+    };
+    let mut points = 0;
+    let r = fly(&setup, &ascent, &ConstantFall, start, &mut |p| {
+        points += 1;
+        assert_eq!((p.gas_temperature_k, p.film_temperature_k), (288.0, 280.0));
+    })
+    .expect("covered");
+    assert_eq!(r.status, FlightStatus::Landed);
+    assert!(points > 40, "{points} points");
+}
