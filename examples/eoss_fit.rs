@@ -298,7 +298,7 @@ fn frame(title: &str, xlabel: &str, ylabel: &str, x: (f64, f64), y: (f64, f64)) 
         let f = k as f64 / 4.0;
         let (px, py) = (M + f * (W - 2.0 * M), H - M - f * (H - 2.0 * M));
         s += &format!(
-            "<text x=\"{px:.1}\" y=\"{:.1}\" text-anchor=\"middle\">{:.3}</text>\n<text x=\"{:.1}\" y=\"{:.1}\" text-anchor=\"end\">{:.3}</text>\n",
+            "<text x=\"{px:.1}\" y=\"{:.1}\" text-anchor=\"middle\">{}</text>\n<text x=\"{:.1}\" y=\"{:.1}\" text-anchor=\"end\">{}</text>\n",
             H - M + 16.0,
             fmt_tick(x.0 + f * (x.1 - x.0)),
             M - 6.0,
