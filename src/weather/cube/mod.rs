@@ -114,11 +114,13 @@ pub type CubeSurface = (f64, Option<f64>, Option<f64>);
 #[derive(Clone, Debug)]
 pub struct Cube {
     axes: CubeAxes,
-    // The grid description (valid times, levels, terrain) is shared between the members of an
-    // NWP ensemble ([`Cube::share_grid`]): only `data` is per member.
-    times_unix_s: Arc<[f64]>,
-    levels_pa: Arc<[f64]>,
-    ln_p: Arc<[f64]>,
+    // The terrain is shared between the members of an NWP ensemble ([`Cube::share_grid`]); the
+    // valid times and levels (a few hundred bytes) stay plain vectors, which the kernel reads
+    // in its hot loop one indirection sooner than through an `Arc` (callgrind: +1 % of the
+    // kernel's instructions with them behind `Arc`).
+    times_unix_s: Vec<f64>,
+    levels_pa: Vec<f64>,
+    ln_p: Vec<f64>,
     data: Vec<f32>,
     terrain_m: Arc<[f32]>,
     albedo: Option<SurfaceSeries>,
@@ -221,7 +223,7 @@ impl Cube {
         if nlev > 255 {
             return Err(format!("{nlev} isobaric levels: at most 255 are supported"));
         }
-        let ln_p: Arc<[f64]> = levels_pa.iter().map(|p| p.ln()).collect();
+        let ln_p: Vec<f64> = levels_pa.iter().map(|p| p.ln()).collect();
         let mut mean_z = vec![0.0f64; nlev];
         for col in data.chunks_exact(nlev * NF) {
             for (k, m) in mean_z.iter_mut().enumerate() {
@@ -241,8 +243,8 @@ impl Cube {
             .collect();
         Ok(Cube {
             axes,
-            times_unix_s: times_unix_s.into(),
-            levels_pa: levels_pa.into(),
+            times_unix_s,
+            levels_pa,
             ln_p,
             data,
             terrain_m: terrain_m.into(),
@@ -273,28 +275,24 @@ impl Cube {
         self.ground_temperature.is_some()
     }
 
-    /// Share `other`'s grid description (valid times, levels, terrain) when it equals this
-    /// cube's, so that the members of an NWP ensemble hold one copy of it and their own fields
-    /// only. Returns whether it did; a cube on another grid keeps its own.
+    /// Share `other`'s terrain when the two cubes have the same grid, valid times, levels and
+    /// terrain, so that the members of an NWP ensemble hold one copy of the 2-D grid data and
+    /// their own fields only. Returns whether it did; a cube on another grid keeps its own.
     pub fn share_grid(&mut self, other: &Cube) -> bool {
         let same = self.axes == other.axes
             && self.times_unix_s == other.times_unix_s
             && self.levels_pa == other.levels_pa
             && self.terrain_m == other.terrain_m;
         if same {
-            self.times_unix_s = Arc::clone(&other.times_unix_s);
-            self.levels_pa = Arc::clone(&other.levels_pa);
-            self.ln_p = Arc::clone(&other.ln_p);
             self.terrain_m = Arc::clone(&other.terrain_m);
         }
         same
     }
 
-    /// Whether this cube holds the same grid description allocation as `other` (after
+    /// Whether this cube holds the same terrain allocation as `other` (after
     /// [`Cube::share_grid`]).
     pub fn shares_grid_with(&self, other: &Cube) -> bool {
-        Arc::ptr_eq(&self.times_unix_s, &other.times_unix_s)
-            && Arc::ptr_eq(&self.terrain_m, &other.terrain_m)
+        Arc::ptr_eq(&self.terrain_m, &other.terrain_m)
     }
 
     /// Bytes of this member's own fields (`data` only: the grid may be shared).
