@@ -134,10 +134,9 @@ const STARTER_DECISION: &str = "GO";
 /// zone's bound is recomputed here from its counts — entries for an airspace, landings for a
 /// no-landing zone, plus the members of unknown fate, counted for the event — and its decision
 /// from the bound and the zone's threshold; the flight's decision must then be the documented one.
-/// On the calibrated law seed 1 puts one member into P-40 (bound 0.000 60) and seeds 2–5 zero to
-/// two; at 12 000 the 0.001 thresholds stay GO up to three hits (bound 0.000 89; four give
-/// 0.001 02), so the decision is not one member away from changing (at 6 000 one hit is
-/// INCONCLUSIVE).
+/// On the calibrated law seeds 1–5 put zero or one member into P-40 (bound 0.000 42 or 0.000 60);
+/// at 12 000 the 0.001 thresholds stay GO up to three hits (bound 0.000 89; four give 0.001 02),
+/// so the decision is not one member away from changing (at 6 000 one hit is INCONCLUSIVE).
 #[test]
 fn the_starter_plan_on_built_in_weather_is_go_at_its_members() {
     let text = std::fs::read_to_string(starter()).unwrap();

@@ -8,12 +8,13 @@
 //! Halving only compares the program with itself at two coarse steps; each case is also flown at
 //! the study's smallest step, 1.25 s (docs/convergence.md: converged there to the millimetre), as
 //! the reference, and the default-step landing must lie within what the study reports for 20 s
-//! against 1.25 s on the starter's default (EOSS-calibrated) drag law: 0.062 m by day and
-//! 0.719 m at night for the starter, 2.707 m and 3.358 m for the k50; tolerances those figures
-//! with about 10 % margin: 0.07, 0.8, 3.0 and 3.7 m. A forward-Euler position and altitude
+//! against 1.25 s on the starter's default (EOSS-calibrated) drag law: 0.076 m by day and
+//! 0.498 m at night for the starter, 3.172 m and 4.532 m for the k50; tolerances those figures
+//! with about 10 % margin: 0.085, 0.55, 3.5 and 5.0 m. A forward-Euler position and altitude
 //! update (a wrong integrator; on Conner's law it still met the 50 m halving criterion for the
 //! k50) fails them: 253 m by day and 315 m at night from the reference for the starter, 9.8 m for
-//! the k50 by day, 404 m on GFS by day (tests/convergence_gfs.rs), checked 2026-12-17 by making
+//! the k50 by day, 404 m on GFS by day (tests/convergence_gfs.rs), checked 2026-12-17 (on the
+//! fit before the refit, whose figures above differ from these by under 1 m) by making
 //! that change in src/flight/integrator.rs (`out[i] += h * k1[i]` for the RK4 sum). A refit of the
 //! calibration moves these figures: rerun `cargo run --release --example convergence` and the
 //! k50 and GFS plans of docs/convergence.md, and update the tolerances with the tables.
@@ -136,17 +137,17 @@ fn check_plan(plan: &FlightPlan, launch: &str, code: &str, tolerance_m: f64) {
 
 #[test]
 fn halving_the_default_step_moves_a_daytime_landing_less_than_50_m() {
-    check("2026-05-02T14:00:00Z", 0.07);
+    check("2026-05-02T14:00:00Z", 0.085);
 }
 
 #[test]
 fn halving_the_default_step_moves_a_night_landing_less_than_50_m() {
-    check("2026-05-02T04:00:00Z", 0.8);
+    check("2026-05-02T04:00:00Z", 0.55);
 }
 
 #[test]
 fn halving_the_default_step_moves_a_small_balloon_landing_less_than_50_m() {
-    for (launch, tolerance_m) in [("2026-05-02T14:00:00Z", 3.0), ("2026-05-02T04:00:00Z", 3.7)] {
+    for (launch, tolerance_m) in [("2026-05-02T14:00:00Z", 3.5), ("2026-05-02T04:00:00Z", 5.0)] {
         check_plan(&small_balloon_plan(launch), launch, "k50", tolerance_m);
     }
 }

@@ -17,8 +17,8 @@ const REFERENCE_STEP_S: f64 = 1.25;
 
 /// The study's 20 s-against-1.25 s landing distances on this GFS run with the starter's default
 /// (EOSS-calibrated) drag law, m (docs/convergence.md; a refit of the calibration moves them).
-const DAY_M: f64 = 2.968;
-const NIGHT_M: f64 = 5.134;
+const DAY_M: f64 = 1.212;
+const NIGHT_M: f64 = 5.857;
 
 /// The default step on real weather (docs/convergence.md, "starter plan, real GFS"): the starter
 /// plan on the GFS 0.5° DC files (run 2026-05-01 18Z, `fixtures/gfs`), flown nominally by day
