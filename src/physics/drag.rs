@@ -156,8 +156,20 @@ impl LatexDragLaw {
         }
     }
 
-    /// Smallest root of C_d(Re)·Re² = c, piece by piece: the constant pieces in closed form, the
-    /// fall by bisection on 32 sub-intervals, each halved 60 times.
+    /// Whether Re²C_d(Re) increases strictly across the fall: its log–log slope is 2 + the fall's,
+    /// and the smoothstep's steepest log–log slope is 1.5·ln(cd_low/cd_high)/ln(b/a), so the law
+    /// is monotonic when that is below 2 (every law at least [`Self::monotone_width`] wide, the
+    /// fitted ones among them; ASTRA's narrow published fall is not).
+    fn re2cd_is_monotonic(&self) -> bool {
+        let b_over_a = (self.re_transition + self.re_width) / self.re_transition;
+        self.cd_high >= self.cd_low || 1.5 * (self.cd_low / self.cd_high).ln() < 2.0 * b_over_a.ln()
+    }
+
+    /// Smallest root of C_d(Re)·Re² = c, piece by piece: the constant pieces in closed form; on
+    /// the fall, where Re²C_d is monotonic, Newton's method kept inside the bracket (bisection as
+    /// the fallback; typically 3–5 steps), else bisection on 32 sub-intervals, each halved 60
+    /// times, for the smallest root. The ascent calls this at every stage: the monotonic path
+    /// replaced ≈ 90 evaluations of C_d (an `ln` and an `exp` each) per call (issue 17).
     fn solve(&self, c: f64) -> f64 {
         let low = (c / self.cd_low).sqrt();
         if low <= self.re_transition {
@@ -165,6 +177,35 @@ impl LatexDragLaw {
         }
         let (a, b) = (self.re_transition, self.re_transition + self.re_width);
         let g = |re: f64| self.cd(re) * re * re - c;
+        if self.re2cd_is_monotonic() {
+            if g(b) <= 0.0 {
+                // The root is on the upper level.
+                return (c / self.cd_high).sqrt().max(b);
+            }
+            // g(a) < 0 < g(b) (low > a) and g increases: one root inside.
+            let (mut lo, mut hi) = (a, b);
+            let mut x = (c / self.cd(0.5 * (a + b))).sqrt().clamp(a, b);
+            for _ in 0..100 {
+                let gx = g(x);
+                if gx < 0.0 {
+                    lo = x;
+                } else {
+                    hi = x;
+                }
+                let slope = self.dcd_dre(x) * x * x + 2.0 * x * self.cd(x);
+                let step = gx / slope;
+                if step.abs() <= 1e-13 * x || hi - lo <= 1e-13 * x {
+                    return (x - step).clamp(lo, hi);
+                }
+                let next = x - step;
+                x = if next > lo && next < hi {
+                    next
+                } else {
+                    0.5 * (lo + hi)
+                };
+            }
+            return x;
+        }
         let n = 32;
         let mut lo = a;
         for k in 1..=n {
@@ -670,6 +711,32 @@ mod tests {
         let c_mid = f(&smooth, (a * (a + w)).sqrt());
         let ratio = speed(smooth, c_mid * 1.0001) / speed(smooth, c_mid * 0.9999);
         assert!(ratio < 1.001, "{ratio}");
+    }
+
+    #[test]
+    fn the_monotonic_latex_solve_finds_the_root_a_plain_bisection_finds() {
+        // The shipped EOSS law is at least the monotone width: its fast path (Newton in the
+        // bracket, closed form on the upper level) must give the root that 200 halvings of
+        // [a, b·10] find, for targets across the low level, the fall and the upper level.
+        let law = crate::physics::calibration::Calibration::EOSS.drag;
+        assert!(law.re2cd_is_monotonic());
+        assert!(!ASTRA_LATEX.re2cd_is_monotonic());
+        let (a, b) = (law.re_transition, law.re_transition + law.re_width);
+        for k in 0..200 {
+            let re_true = 0.5 * a * (8.0 * b / a).powf(k as f64 / 199.0);
+            let c = law.cd(re_true) * re_true * re_true;
+            let (mut lo, mut hi) = (1.0, 10.0 * b);
+            for _ in 0..200 {
+                let m = 0.5 * (lo + hi);
+                if law.cd(m) * m * m < c {
+                    lo = m;
+                } else {
+                    hi = m;
+                }
+            }
+            let re = law.solve(c);
+            assert!((re / lo - 1.0).abs() < 1e-12, "Re {re_true}: {re} vs {lo}");
+        }
     }
 
     #[test]
