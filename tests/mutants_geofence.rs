@@ -4,60 +4,11 @@
 //! path touching an edge, the loader's bounds, RFC 3339 fractions, interval intersections.
 //! Each expected value comes from the construction of the case, not from the program.
 
-use habrisk::atmosphere::standard_at;
-use habrisk::flight::PathPoint;
-use habrisk::geofence::{ZoneEvents, ZoneIndex, ZoneSet};
+use habrisk::geofence::ZoneIndex;
 
-fn pt(t: f64, lon: f64, lat: f64, alt: f64) -> PathPoint {
-    PathPoint {
-        time_unix_s: t,
-        lat_deg: lat,
-        lon_deg: lon,
-        alt_m: alt,
-        pressure_pa: standard_at(alt).pressure_pa,
-        terrain_m: 0.0,
-    }
-}
-
-fn zones(features: &str) -> ZoneSet {
-    let text = format!(r#"{{"type":"FeatureCollection","features":[{features}]}}"#);
-    match ZoneSet::from_geojson_str(&text, "test.geojson") {
-        Ok(z) => z,
-        Err(e) => panic!("zones did not load: {e}"),
-    }
-}
-
-fn load_err(features: &str) -> String {
-    let text = format!(r#"{{"type":"FeatureCollection","features":[{features}]}}"#);
-    match ZoneSet::from_geojson_str(&text, "bad.geojson") {
-        Ok(_) => panic!("invalid zones were accepted: {features}"),
-        Err(e) => e.to_string(),
-    }
-}
-
-/// A square zone [lon0, lon0+size] × [lat0, lat0+size] with the given limits.
-fn square(id: &str, lon0: f64, lat0: f64, size: f64, lower: &str, upper: &str) -> String {
-    let (l1, t1) = (lon0 + size, lat0 + size);
-    format!(
-        r#"{{"type":"Feature","properties":{{"id":"{id}","kind":"restricted_airspace","lower":{lower},"upper":{upper}}},
-        "geometry":{{"type":"Polygon","coordinates":[[[{lon0},{lat0}],[{l1},{lat0}],[{l1},{t1}],[{lon0},{t1}],[{lon0},{lat0}]]]}}}}"#
-    )
-}
-
-const SFC: &str = r#"{"ref":"SFC"}"#;
-const UNL: &str = r#"{"ref":"UNL"}"#;
-
-fn run(set: &ZoneSet, path: &[PathPoint]) -> ZoneEvents {
-    let index = ZoneIndex::new(set);
-    let mut tr = index.tracker();
-    for w in path.windows(2) {
-        tr.segment(&w[0], &w[1]);
-    }
-    if let Some(last) = path.last() {
-        tr.landing(last);
-    }
-    tr.finish()
-}
+#[path = "support/geofence.rs"]
+mod support;
+use support::*;
 
 #[test]
 fn one_segment_through_both_parts_of_a_zone_enters_at_the_first_part_it_meets() {
