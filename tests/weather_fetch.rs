@@ -451,8 +451,9 @@ fn gefs_members_are_fetched_from_both_files_of_the_object_store_layout() {
         "{paths:?}"
     );
     for (k, p) in paths.iter().enumerate() {
-        // The a and b files together hold every level of the fixture.
-        assert_same_fields(Path::new(p), HOURS[k % 3]);
+        // The a and b files together hold every level of the member's fixture, template 4.1
+        // and all (the crop keeps section 4 as it is).
+        assert_same_member_fields(Path::new(p), HOURS[k % 3], Some(GEFS_MEMBERS[k / 3].1));
     }
     let log = s.requests();
     assert!(
@@ -470,4 +471,76 @@ fn gefs_members_are_fetched_from_both_files_of_the_object_store_layout() {
         "{}",
         text(&o)
     );
+}
+
+#[test]
+fn an_assessment_flies_the_fetched_gefs_members_from_fetch_to_report() {
+    // Issue 14, end to end: fetch the control and p01 (both files of each, object-store
+    // layout), assess on them; members alternate c00, p01 (i mod 2), p01's 6 m/s more
+    // northward wind lands its members further north, and the summary and report say so.
+    let s = Server::start();
+    let tmp = tempfile::tempdir().unwrap();
+    let d = tmp.path();
+    let cache = d.join("cache").display().to_string();
+    let base = s.base();
+    let mut args = fetch_args("aws", &base, &cache);
+    args.extend(["--model", "gefs", "--members", "c00,p01"]);
+    let o = habrisk(&args, d, &[]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+    let files: Vec<String> = std::str::from_utf8(&o.stdout)
+        .unwrap()
+        .lines()
+        .map(str::to_string)
+        .collect();
+    assert_eq!(files.len(), 6, "{}", text(&o));
+    let plan = write_plan(d, "builtin = \"midlatitude\"");
+    let plan_s = plan.display().to_string();
+    let mut args = vec![
+        "assess",
+        plan_s.as_str(),
+        "--members",
+        "40",
+        "--out",
+        "gefs",
+        "--weather",
+    ];
+    args.extend(files.iter().map(String::as_str));
+    let a = habrisk(&args, d, &[]);
+    assert!(matches!(a.status.code(), Some(0 | 3 | 4)), "{}", text(&a));
+    let out = d.join("gefs");
+    let summary: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(
+        summary["nwp_members"],
+        serde_json::json!([0, 1]),
+        "{summary}"
+    );
+    let mut rdr = csv::Reader::from_path(out.join("members.csv")).unwrap();
+    let head = rdr.headers().unwrap().clone();
+    let col = |name: &str| {
+        head.iter()
+            .position(|h| h == name)
+            .unwrap_or_else(|| panic!("{name}: {head:?}"))
+    };
+    let (member, nwp, lat) = (col("member"), col("nwp_member"), col("end_lat"));
+    let mut north = [Vec::new(), Vec::new()];
+    for r in rdr.records() {
+        let r = r.unwrap();
+        let i: u64 = r[member].parse().unwrap();
+        let p: usize = r[nwp].parse().unwrap();
+        assert_eq!(p as u64, i % 2, "member {i} flies NWP member i mod 2");
+        if let Ok(la) = r[lat].parse::<f64>() {
+            north[p].push(la);
+        }
+    }
+    let mean = |v: &Vec<f64>| v.iter().sum::<f64>() / v.len() as f64;
+    assert_eq!(north[0].len() + north[1].len(), 40);
+    // 6 m/s for about two hours aloft: tens of km, far beyond the model's spread.
+    assert!(
+        mean(&north[1]) > mean(&north[0]) + 0.1,
+        "p01 lands north of c00: {} vs {}",
+        mean(&north[1]),
+        mean(&north[0])
+    );
+    assert!(out.join("report.pdf").is_file());
 }

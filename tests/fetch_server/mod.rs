@@ -14,7 +14,7 @@ use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
 use chrono::{DateTime, TimeZone, Utc};
-use habrisk::weather::grib::{GribField, read_fields};
+use habrisk::weather::grib::{EnsembleMember, GribField, read_fields};
 use habrisk::weather::grib_writer::{
     Field, GFS_LEVELS_PA, Grib2Writer, GridSpec, Level, Parameter,
 };
@@ -62,9 +62,49 @@ pub fn fixture_hour_levels(
     keep: &dyn Fn(f64) -> bool,
     surface: bool,
 ) -> (Vec<u8>, String) {
+    fixture_member_levels(hour, keep, surface, None)
+}
+
+/// The GEFS members the server holds: the control `gec00` (code table 4.6 type 1, perturbation
+/// 0) and `gep01` (type 3, perturbation 1), of a 31-member ensemble as GEFS writes them.
+pub const GEFS_MEMBERS: [(&str, EnsembleMember); 2] = [
+    (
+        "gec00",
+        EnsembleMember {
+            kind: 1,
+            perturbation: 0,
+            size: 31,
+        },
+    ),
+    (
+        "gep01",
+        EnsembleMember {
+            kind: 3,
+            perturbation: 1,
+            size: 31,
+        },
+    ),
+];
+
+/// Northward wind added to member p's fields, m/s: p01 blows 6 m/s more to the north than the
+/// control, so that flights on the two members land apart.
+pub fn member_v_shift_mps(member: Option<EnsembleMember>) -> f64 {
+    member.map_or(0.0, |m| 6.0 * f64::from(m.perturbation))
+}
+
+/// [`fixture_hour_levels`] written as an NWP ensemble member (product template 4.1) when
+/// `member` is set, its northward wind shifted by [`member_v_shift_mps`].
+pub fn fixture_member_levels(
+    hour: u32,
+    keep: &dyn Fn(f64) -> bool,
+    surface: bool,
+    member: Option<EnsembleMember>,
+) -> (Vec<u8>, String) {
     let run = run_time();
     let g = grid();
     let mut w = Grib2Writer::new();
+    w.member = member;
+    let v_shift = member_v_shift_mps(member);
     let mut idx = String::new();
     let mut n = 0;
     let fcst = if hour == 0 {
@@ -102,7 +142,7 @@ pub fn fixture_hour_levels(
         let u = move |la: f64, lo: f64| {
             scale * (12.0 + 0.3 * (la - 40.0) + 0.1 * f64::from(hour)) + 0.05 * lo
         };
-        let v = move |la: f64, lo: f64| scale * (3.0 + 0.2 * (lo + 77.0)) - 0.02 * la;
+        let v = move |la: f64, lo: f64| scale * (3.0 + 0.2 * (lo + 77.0)) - 0.02 * la + v_shift;
         add(
             &mut w,
             vec![f(Parameter::UGRD, &u), f(Parameter::VGRD, &v)],
@@ -168,10 +208,16 @@ impl Server {
             st.files
                 .insert(format!("filter:gfs.t18z.pgrb2full.0p50.f{h:03}"), grib);
             // GEFS: the `a` file holds the levels from 100 hPa down and the surface, `b` the rest.
-            for m in ["gec00", "gep01"] {
+            for (m, member) in GEFS_MEMBERS {
                 for (ab, part) in [
-                    ("a", fixture_hour_levels(h, &|p| p >= 10_000.0, true)),
-                    ("b", fixture_hour_levels(h, &|p| p < 10_000.0, false)),
+                    (
+                        "a",
+                        fixture_member_levels(h, &|p| p >= 10_000.0, true, Some(member)),
+                    ),
+                    (
+                        "b",
+                        fixture_member_levels(h, &|p| p < 10_000.0, false, Some(member)),
+                    ),
                 ] {
                     let path = format!(
                         "/gefs.20260501/18/atmos/pgrb2{ab}p5/{m}.t18z.pgrb2{ab}.0p50.f{h:03}"
@@ -452,7 +498,13 @@ pub fn key(f: &GribField) -> (u8, Option<u8>, Option<u8>, Option<u8>, Option<i64
 /// Every field of `fetched` is the fixture's field of the same parameter and level, node by
 /// node, over the fetched grid (which must contain the asked region).
 pub fn assert_same_fields(fetched: &Path, hour: u32) {
-    let (bytes, _) = fixture_hour(hour);
+    assert_same_member_fields(fetched, hour, None);
+}
+
+/// [`assert_same_fields`] against the fixture hour of an ensemble member (or the deterministic
+/// one for `None`).
+pub fn assert_same_member_fields(fetched: &Path, hour: u32, member: Option<EnsembleMember>) {
+    let (bytes, _) = fixture_member_levels(hour, &|_| true, true, member);
     let dir = tempfile::tempdir().unwrap();
     let fx = dir.path().join("fixture.grib2");
     std::fs::write(&fx, bytes).unwrap();
