@@ -212,7 +212,7 @@ fn the_command_writes_its_outputs_on_the_logs_own_sounding() {
     };
     let table = run("f.csv", "a", "1");
     assert!(
-        table.contains("weather: the sounding made from the log's own ascent"),
+        table.contains("weather: the soundings made from the log's own ascent and descent"),
         "{table}"
     );
     assert!(table.contains("the log's launch"), "{table}");

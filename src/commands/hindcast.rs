@@ -3,7 +3,7 @@
 
 use super::*;
 use crate::flight::hindcast::{self as hc, Difference, Hindcast, HindcastSettings};
-use crate::flight::log::{self, LogOptions, analysis, sounding::sounding_from_log};
+use crate::flight::log::{self, LogOptions, analysis, sounding::FlightWinds};
 
 /// The outputs of `hindcast`, in the order they are written.
 pub const HINDCAST_OUTPUTS: [&str; 3] = ["hindcast.json", "hindcast.csv", "hindcast.pdf"];
@@ -47,7 +47,13 @@ pub fn hindcast(opts: &HindcastOptions) -> Result<HindcastRun> {
     let real = analysis::metrics(&flight_log)?;
     let (flown, launch) = hc::launch_for(&plan, &real, opts.plan_launch)?;
     let (weather, source): (Box<dyn Weather>, &str) = if opts.weather.is_empty() {
-        (Box::new(sounding_from_log(&flight_log)?), "log_sounding")
+        // The flight's own winds as the validation flies them: the ascent's sounding until the
+        // real burst, the descent's after it (docs/validation.md; the descent crosses other air,
+        // later and often 100 km away, which the ascent's sounding alone misplaced).
+        (
+            Box::new(FlightWinds::from_log(&flight_log)?),
+            "log_sounding",
+        )
     } else {
         (crate::assess::load_weather(&flown, &opts.weather)?, "files")
     };
@@ -115,7 +121,7 @@ pub fn hindcast_table(h: &Hindcast, out: &Path) -> String {
     t.push_str(&format!(
         "weather: {} — {}\n",
         if h.weather.source == "log_sounding" {
-            "the sounding made from the log's own ascent"
+            "the soundings made from the log's own ascent and descent"
         } else {
             "the --weather files"
         },
