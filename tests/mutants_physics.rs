@@ -5,18 +5,17 @@
 use habrisk::physics::drag::{DragModel, LatexDragLaw, terminal_speed};
 use std::f64::consts::PI;
 
-/// `LatexDragLaw::solve` bisects its linear piece on 32 sub-intervals. With ASTRA's constants
-/// C_d·Re² falls across the transition (0.425 · 3.296e5² = 4.62e10 > 0.225 · 3.659e5² =
-/// 3.01e10), so the root is never on that piece and the sub-interval ends were not checked.
-/// A law whose C_d·Re² rises there (C_d 0.5 → 0.45 over Re 1e5 → 2e5; d(C_d Re²)/dRe = 2 C_d Re
-/// − 5e-7 Re² > 0 on the piece) puts it at Re = 1.5e5, in the 17th sub-interval, where C_d =
-/// 0.475. For a sphere of radius 1 m (A = π m²) in air of ρ = 1 kg/m³, μ = 1.8e-5 Pa·s, that Re
-/// is w = Re μ / (2 ρ r) = 1.35 m/s, and the net force that holds it is the drag
-/// F = ½ ρ w² C_d A = ½ · 1.8225 · 0.475 · π = 1.359 82 N.
-/// (Caught: `drag.rs:119` `(b − a) * k / n` → `(b − a) / k / n`, which never finds the
-/// sub-interval and returns the upper piece's root, Re = 2e5.)
+/// A root on the latex law's fall itself (the levels have closed forms; the fall needs the
+/// solver). The fall is a cubic smoothstep in ln Re between ln C_d,low and ln C_d,high, so at
+/// the geometric middle of a fall from Re 1e5 to 2e5 (Re = √2·1e5, t = ½, smoothstep ½) C_d is
+/// the geometric mean √(0.5 · 0.45) = 0.474 342. For a sphere of radius 1 m (A = π m²) in air of
+/// ρ = 1 kg/m³, μ = 1.8e-5 Pa·s that Re is w = Re μ / (2 ρ r) = 1.272 792 m/s, and the net force
+/// that holds it is the drag F = ½ ρ w² C_d A = 1.207 1 N. C_d·Re² rises across this fall
+/// (its steepest log–log slope 1.5·ln(0.5/0.45)/ln 2 = 0.23 is below 2), so the root is unique.
+/// (Written for the mutant `(b − a) * k / n` → `(b − a) / k / n` of the old sub-interval scan,
+/// which returned the upper level's root; the scan now serves only laws whose C_d·Re² falls.)
 #[test]
-fn a_latex_law_whose_drag_rises_through_the_transition_has_its_root_on_the_linear_piece() {
+fn a_latex_law_whose_drag_rises_through_the_transition_has_its_root_on_the_fall() {
     let law = LatexDragLaw {
         cd_low: 0.5,
         cd_high: 0.45,
@@ -25,13 +24,17 @@ fn a_latex_law_whose_drag_rises_through_the_transition_has_its_root_on_the_linea
     };
     let (rho, mu, r) = (1.0, 1.8e-5, 1.0);
     let area = PI * r * r;
-    let (w, cd) = (1.35, 0.475);
+    let re = 2f64.sqrt() * 1.0e5;
+    let cd = (0.5f64 * 0.45).sqrt();
+    assert!((cd - 0.474_342).abs() < 1e-6, "hand value {cd}");
+    let w = re * mu / (2.0 * rho * r);
+    assert!((w - 1.272_792).abs() < 1e-6, "hand value {w}");
     let force_n = 0.5 * rho * w * w * cd * area;
-    assert!((force_n - 1.359_819).abs() < 1e-6, "hand value {force_n}");
+    assert!((force_n - 1.207_1).abs() < 1e-4, "hand value {force_n}");
     let t = terminal_speed(DragModel::Latex(law), 1.0, force_n, rho, r, area, mu);
-    assert!((t.reynolds - 1.5e5).abs() < 1e-6, "Re {}", t.reynolds);
-    assert!((t.speed_mps - w).abs() < 1e-10, "w {}", t.speed_mps);
-    assert!((t.cd - cd).abs() < 1e-12, "C_d {}", t.cd);
+    assert!((t.reynolds / re - 1.0).abs() < 1e-10, "Re {}", t.reynolds);
+    assert!((t.speed_mps / w - 1.0).abs() < 1e-10, "w {}", t.speed_mps);
+    assert!((t.cd - cd).abs() < 1e-10, "C_d {}", t.cd);
 }
 
 /// At the J2000.0 epoch itself (JD 2451545.0 = Unix 946 728 000 s, so Julian centuries t = 0
