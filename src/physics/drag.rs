@@ -139,21 +139,34 @@ impl LatexDragLaw {
         } else if re >= self.re_transition + self.re_width {
             self.cd_high
         } else {
-            let t = self.fraction(re).unwrap_or(0.0);
-            (self.cd_low.ln() + smoothstep(t) * (self.cd_high / self.cd_low).ln()).exp()
+            self.cd_on_fall(self.fraction(re).unwrap_or(0.0))
         }
     }
 
     /// dC_d/dRe (per unit Re): 0 on the levels; on the fall
     /// C_d · 6t(1 − t) · ln(cd_high/cd_low) / (Re · ln(b/a)).
     pub fn dcd_dre(&self, re: f64) -> f64 {
+        self.cd_and_slope(re).1
+    }
+
+    /// C_d and dC_d/dRe at one Re from one evaluation of the fall (the ascent's Newton step needs
+    /// both; [`Self::cd`] and [`Self::dcd_dre`] give the same values).
+    fn cd_and_slope(&self, re: f64) -> (f64, f64) {
         match self.fraction(re) {
-            None => 0.0,
+            None => (self.cd(re), 0.0),
             Some(t) => {
+                let cd = self.cd_on_fall(t);
                 let span = ((self.re_transition + self.re_width) / self.re_transition).ln();
-                self.cd(re) * 6.0 * t * (1.0 - t) * (self.cd_high / self.cd_low).ln() / (re * span)
+                let slope =
+                    cd * 6.0 * t * (1.0 - t) * (self.cd_high / self.cd_low).ln() / (re * span);
+                (cd, slope)
             }
         }
+    }
+
+    /// C_d at the fraction t of the fall: the smoothstep between the two levels in ln C_d.
+    fn cd_on_fall(&self, t: f64) -> f64 {
+        (self.cd_low.ln() + smoothstep(t) * (self.cd_high / self.cd_low).ln()).exp()
     }
 
     /// Whether Re²C_d(Re) increases strictly across the fall: its log–log slope is 2 + the fall's,
@@ -186,13 +199,14 @@ impl LatexDragLaw {
             let (mut lo, mut hi) = (a, b);
             let mut x = (c / self.cd(0.5 * (a + b))).sqrt().clamp(a, b);
             for _ in 0..100 {
-                let gx = g(x);
+                let (cd, dcd) = self.cd_and_slope(x);
+                let gx = cd * x * x - c;
                 if gx < 0.0 {
                     lo = x;
                 } else {
                     hi = x;
                 }
-                let slope = self.dcd_dre(x) * x * x + 2.0 * x * self.cd(x);
+                let slope = dcd * x * x + 2.0 * x * cd;
                 let step = gx / slope;
                 if step.abs() <= 1e-13 * x || hi - lo <= 1e-13 * x {
                     return (x - step).clamp(lo, hi);
