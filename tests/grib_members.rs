@@ -5,12 +5,11 @@
 use std::path::{Path, PathBuf};
 
 use chrono::{DateTime, TimeZone, Utc};
-use habrisk::atmosphere::{pressure_altitude_m, standard_at_geopotential};
 use habrisk::error::Error;
 use habrisk::weather::Weather;
 use habrisk::weather::grib::{EnsembleMember, load_gfs, load_gfs_members, weather_info};
 use habrisk::weather::grib_writer::{
-    GFS_LEVELS_PA, Grib2Writer, GridSpec, Parameter, analytic_run_into,
+    GFS_LEVELS_PA, Grib2Writer, GridSpec, standard_atmosphere_run_into,
 };
 
 const GRID: GridSpec = GridSpec {
@@ -48,29 +47,10 @@ fn write(
     let mut w = Grib2Writer::new();
     w.member = member;
     let path = dir.join(name);
-    analytic_run_into(
-        w,
-        run(),
-        &GRID,
-        hours,
-        &GFS_LEVELS_PA,
-        |param, p, _, _, _| {
-            let h = pressure_altitude_m(p);
-            if param == Parameter::HGT {
-                h
-            } else if param == Parameter::TMP {
-                standard_at_geopotential(h).temperature_k
-            } else if param == Parameter::UGRD {
-                u
-            } else {
-                v
-            }
-        },
-        Some(&|_, _| 0.0),
-    )
-    .unwrap()
-    .write_to(&path)
-    .unwrap();
+    standard_atmosphere_run_into(w, run(), &GRID, hours, &GFS_LEVELS_PA, u, v)
+        .unwrap()
+        .write_to(&path)
+        .unwrap();
     path
 }
 

@@ -10,10 +10,9 @@ mod common;
 use common::{habrisk, pdftotext};
 
 use chrono::{DateTime, TimeZone, Utc};
-use habrisk::atmosphere::{pressure_altitude_m, standard_at_geopotential};
 use habrisk::weather::grib::EnsembleMember;
 use habrisk::weather::grib_writer::{
-    GFS_LEVELS_PA, Grib2Writer, GridSpec, Parameter, analytic_run_into,
+    GFS_LEVELS_PA, Grib2Writer, GridSpec, standard_atmosphere_run_into,
 };
 
 const GRID: GridSpec = GridSpec {
@@ -59,29 +58,10 @@ fn write(
         size,
     });
     let path = dir.join(name);
-    analytic_run_into(
-        w,
-        run(),
-        &GRID,
-        hours,
-        &GFS_LEVELS_PA,
-        |param, p, _, _, _| {
-            let h = pressure_altitude_m(p);
-            if param == Parameter::HGT {
-                h
-            } else if param == Parameter::TMP {
-                standard_at_geopotential(h).temperature_k
-            } else if param == Parameter::UGRD {
-                wind.0
-            } else {
-                wind.1
-            }
-        },
-        Some(&|_, _| 0.0),
-    )
-    .unwrap()
-    .write_to(&path)
-    .unwrap();
+    standard_atmosphere_run_into(w, run(), &GRID, hours, &GFS_LEVELS_PA, wind.0, wind.1)
+        .unwrap()
+        .write_to(&path)
+        .unwrap();
     path
 }
 

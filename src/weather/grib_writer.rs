@@ -467,7 +467,30 @@ pub fn standard_atmosphere_run(
     u_mps: f64,
     v_mps: f64,
 ) -> Result<Grib2Writer> {
-    analytic_run(
+    standard_atmosphere_run_into(
+        Grib2Writer::new(),
+        run,
+        grid,
+        forecast_hours,
+        levels_pa,
+        u_mps,
+        v_mps,
+    )
+}
+
+/// [`standard_atmosphere_run`] appended to a writer `w`, with its settings (packing, ensemble
+/// member).
+pub fn standard_atmosphere_run_into(
+    w: Grib2Writer,
+    run: DateTime<Utc>,
+    grid: &GridSpec,
+    forecast_hours: &[u32],
+    levels_pa: &[f64],
+    u_mps: f64,
+    v_mps: f64,
+) -> Result<Grib2Writer> {
+    analytic_run_into(
+        w,
         run,
         grid,
         forecast_hours,
