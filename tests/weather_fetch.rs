@@ -111,29 +111,33 @@ fn nomads_requests_are_spaced_a_second_apart_by_default() {
     }
 }
 
+/// The fixture hours written into `d` as `fixture.fHHH.grib2`, their paths.
+fn write_fixture_hours(d: &Path) -> Vec<String> {
+    HOURS
+        .iter()
+        .map(|&h| {
+            let p = d.join(format!("fixture.f{h:03}.grib2"));
+            std::fs::write(&p, fixture_hour(h).0).unwrap();
+            p.display().to_string()
+        })
+        .collect()
+}
+
+/// `habrisk assess PLAN --members 40 --out OUT --weather FILES…` in `d`.
+fn assess_40_on_files(d: &Path, plan: &str, out: &str, files: &[String]) -> std::process::Output {
+    let mut args = vec!["assess", plan, "--members", "40", "--out", out, "--weather"];
+    args.extend(files.iter().map(String::as_str));
+    habrisk(&args, d, &[])
+}
+
 #[test]
 fn assess_on_fetched_files_equals_assess_on_the_fixture_and_works_offline() {
     let tmp = tempfile::tempdir().unwrap();
     let d = tmp.path();
-    let mut fixtures = Vec::new();
-    for h in HOURS {
-        let p = d.join(format!("fixture.f{h:03}.grib2"));
-        std::fs::write(&p, fixture_hour(h).0).unwrap();
-        fixtures.push(p.display().to_string());
-    }
+    let fixtures = write_fixture_hours(d);
     let plan = write_plan(d, "builtin = \"midlatitude\"");
     let plan_s = plan.display().to_string();
-    let mut args = vec![
-        "assess",
-        plan_s.as_str(),
-        "--members",
-        "40",
-        "--out",
-        "direct",
-        "--weather",
-    ];
-    args.extend(fixtures.iter().map(String::as_str));
-    let direct = habrisk(&args, d, &[]);
+    let direct = assess_40_on_files(d, &plan_s, "direct", &fixtures);
     assert!(
         matches!(direct.status.code(), Some(0 | 3 | 4)),
         "{}",
@@ -233,12 +237,7 @@ fn assess_on_fetched_files_equals_assess_on_the_fixture_and_works_offline() {
 fn weather_takes_several_files_after_one_flag_in_either_order() {
     let tmp = tempfile::tempdir().unwrap();
     let d = tmp.path();
-    let mut fixtures = Vec::new();
-    for h in HOURS {
-        let p = d.join(format!("fixture.f{h:03}.grib2"));
-        std::fs::write(&p, fixture_hour(h).0).unwrap();
-        fixtures.push(p.display().to_string());
-    }
+    let fixtures = write_fixture_hours(d);
     let plan = write_plan(d, "builtin = \"midlatitude\"")
         .display()
         .to_string();
@@ -315,12 +314,7 @@ fn a_plan_fetch_table_with_an_unknown_key_or_value_is_refused() {
 fn simulate_and_window_fetch_too() {
     let tmp = tempfile::tempdir().unwrap();
     let d = tmp.path();
-    let mut fixtures = Vec::new();
-    for h in HOURS {
-        let p = d.join(format!("fixture.f{h:03}.grib2"));
-        std::fs::write(&p, fixture_hour(h).0).unwrap();
-        fixtures.push(p.display().to_string());
-    }
+    let fixtures = write_fixture_hours(d);
     let plan = write_plan(d, "builtin = \"midlatitude\"")
         .display()
         .to_string();
@@ -494,18 +488,7 @@ fn an_assessment_flies_the_fetched_gefs_members_from_fetch_to_report() {
         .collect();
     assert_eq!(files.len(), 6, "{}", text(&o));
     let plan = write_plan(d, "builtin = \"midlatitude\"");
-    let plan_s = plan.display().to_string();
-    let mut args = vec![
-        "assess",
-        plan_s.as_str(),
-        "--members",
-        "40",
-        "--out",
-        "gefs",
-        "--weather",
-    ];
-    args.extend(files.iter().map(String::as_str));
-    let a = habrisk(&args, d, &[]);
+    let a = assess_40_on_files(d, &plan.display().to_string(), "gefs", &files);
     assert!(matches!(a.status.code(), Some(0 | 3 | 4)), "{}", text(&a));
     let out = d.join("gefs");
     let summary: serde_json::Value =
