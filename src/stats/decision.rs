@@ -303,6 +303,20 @@ pub fn members_to_decide(
     Ok(Some(hi))
 }
 
+/// The value `map` holds for `key`, computed by `compute` (and kept) the first time.
+fn cached<K: Ord, V: Copy>(
+    map: &mut BTreeMap<K, V>,
+    key: K,
+    compute: impl FnOnce() -> Result<V>,
+) -> Result<V> {
+    if let Some(v) = map.get(&key) {
+        return Ok(*v);
+    }
+    let v = compute()?;
+    map.insert(key, v);
+    Ok(v)
+}
+
 /// Decides a flight from its counts (the module doc gives the rule). Returns an internal error
 /// when the counts are inconsistent (a count above N, U > N, N = 0) or a level is out of range:
 /// the plan and the zone loader validate what users give, so these are bugs.
@@ -361,25 +375,15 @@ pub fn decide(
     // instructions of a 500-member run (callgrind, issue 17).
     let mut tests_by_count: BTreeMap<(u64, u64), ThresholdTest> = BTreeMap::new();
     let mut estimates: BTreeMap<u64, EventEstimate> = BTreeMap::new();
-    let mut estimate_of = |k: u64| -> Result<EventEstimate> {
-        if let Some(e) = estimates.get(&k) {
-            return Ok(*e);
-        }
-        let e = estimate(k, members, rule.confidence)?;
-        estimates.insert(k, e);
-        Ok(e)
-    };
     let mut zone_decisions = Vec::with_capacity(zones.len());
     for z in zones {
-        let key = (z.events(), z.threshold.to_bits());
-        let t = match tests_by_count.get(&key) {
-            Some(t) => *t,
-            None => {
-                let t = test_event(z.events(), unknown, members, z.threshold, alpha_per_test)?;
-                tests_by_count.insert(key, t);
-                t
-            }
-        };
+        let t = cached(
+            &mut tests_by_count,
+            (z.events(), z.threshold.to_bits()),
+            || test_event(z.events(), unknown, members, z.threshold, alpha_per_test),
+        )?;
+        let mut estimate_of =
+            |k: u64| cached(&mut estimates, k, || estimate(k, members, rule.confidence));
         zone_decisions.push(ZoneDecision {
             kind: z.kind,
             threshold: z.threshold,
