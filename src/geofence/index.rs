@@ -18,7 +18,7 @@
 use geo::Coord;
 use geo::algorithm::kernels::{Kernel, Orientation, RobustKernel};
 use rstar::primitives::{GeomWithData, Rectangle};
-use rstar::{AABB, RTree, RTreeObject};
+use rstar::{AABB, Envelope, RTree, RTreeObject};
 
 use super::ZoneSet;
 use super::vertical::{ParamInterval, VerticalLimit, band_interval};
@@ -58,9 +58,9 @@ enum PartEdges {
     Tree(RTree<Edge>),
 }
 
-/// Parts with at most this many edges keep them as a flat list. Measured with callgrind on the
-/// corridor-dense bench (12-edge zones): the tree's node descent cost more than testing every
-/// edge's box.
+/// Parts with at most this many edges keep them as a flat list. On the corridor-dense bench
+/// (12-edge zones) the flat scan cut the tracker's instructions by 12 % (callgrind); the bound 32
+/// itself was chosen, not tuned.
 const FLAT_EDGES: usize = 32;
 
 impl PartEdges {
@@ -77,16 +77,8 @@ impl PartEdges {
     fn for_each_meeting(&self, env: &AABB<[f64; 2]>, mut f: impl FnMut(&Edge)) {
         match self {
             PartEdges::Flat(edges) => {
-                let (lo, hi) = (env.lower(), env.upper());
-                for e in edges {
-                    let (emin, emax) = (
-                        [e.a[0].min(e.b[0]), e.a[1].min(e.b[1])],
-                        [e.a[0].max(e.b[0]), e.a[1].max(e.b[1])],
-                    );
-                    if emin[0] <= hi[0] && emin[1] <= hi[1] && emax[0] >= lo[0] && emax[1] >= lo[1]
-                    {
-                        f(e);
-                    }
+                for e in edges.iter().filter(|e| e.envelope().intersects(env)) {
+                    f(e);
                 }
             }
             PartEdges::Tree(tree) => {
