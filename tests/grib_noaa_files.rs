@@ -373,3 +373,118 @@ fn the_dc_run_is_one_file_per_forecast_hour() {
         assert_eq!(fields.len(), 31 * 4 + 1, "{}", file.display());
     }
 }
+
+/// The packing resolution of every isobaric HGT, TMP, UGRD and VGRD field in a GRIB2 file, read
+/// from the raw bytes independently of habrisk's reader: per message, section 4 (octets 10–11
+/// template, 12–13 category and number, 23 surface type, 24 scale factor, 25–28 scaled value)
+/// and section 5 (octets 16–17 binary scale E, 18–19 decimal scale D, both sign and magnitude;
+/// WMO GRIB2 regulation 92.9.4): the packed values are R + X·2^E / 10^D with X an integer, so
+/// 2^E·10^−D is the file's own step. Returns ((category, number, pressure Pa), step).
+fn packing_steps(path: &Path) -> Vec<((u8, u8, f64), f64)> {
+    let b = std::fs::read(path).unwrap();
+    let signed = |hi: u8, lo: u8| {
+        let m = i32::from(u16::from_be_bytes([hi & 0x7f, lo]));
+        if hi & 0x80 != 0 { -m } else { m }
+    };
+    let mut out = Vec::new();
+    let mut m = 0;
+    while m + 16 <= b.len() && &b[m..m + 4] == b"GRIB" {
+        let total = u64::from_be_bytes(b[m + 8..m + 16].try_into().unwrap()) as usize;
+        let mut s = m + 16;
+        let mut key = None;
+        while s + 5 <= m + total && &b[s..s + 4] != b"7777" {
+            let len = u32::from_be_bytes(b[s..s + 4].try_into().unwrap()) as usize;
+            let sec = &b[s..s + len];
+            match sec[4] {
+                4 => {
+                    let scaled = f64::from(u32::from_be_bytes(sec[24..28].try_into().unwrap()));
+                    key = (sec[22] == 100).then(|| {
+                        (
+                            sec[9],
+                            sec[10],
+                            scaled / 10f64.powi(i32::from(sec[23] as i8)),
+                        )
+                    });
+                }
+                5 => {
+                    if let Some(k) = key.take() {
+                        let (e, d) = (signed(sec[15], sec[16]), signed(sec[17], sec[18]));
+                        out.push((k, 2f64.powi(e) / 10f64.powi(d)));
+                    }
+                }
+                _ => {}
+            }
+            s += len;
+        }
+        m += total;
+    }
+    out
+}
+
+#[test]
+fn sixteen_bit_member_storage_rounds_within_the_files_own_packing_step() {
+    // Issue 14: NWP ensemble members are held in 16-bit fixed point (Cube::compact). On the real
+    // GFS DC files (41 × 41 points, 9 times), the largest rounding of every level and field (half
+    // its fixed-point step) must stay below the step NCEP packed that field with, so the 16-bit
+    // cube adds less than the file's own resolution. Measured: winds 0.001 m/s packing, 16-bit
+    // steps 0.21–1.72 × it (the jet levels, widest ranges, the highest); heights 0.1 gpm
+    // packing, steps ≤ 0.14 × it; temperature 0.01 K packing, steps ≤ 0.009 × it. Geometric
+    // height is compared with the HGT step scaled by dz/dH ≤ 1.01 below 32 km (USSA 1976
+    // eq 18: (r₀/(r₀ − H))²).
+    let files = common::dc_gfs_files();
+    let w = load_gfs(&files, None, None).unwrap();
+    let mut q = w.cube().clone();
+    q.compact().unwrap();
+    let levels = q.levels_pa().to_vec();
+    let mut file_step = vec![[f64::INFINITY; 4]; levels.len()];
+    for f in &files {
+        for ((cat, num, p), step) in packing_steps(f) {
+            let field = match (cat, num) {
+                (3, 5) => 0,
+                (2, 2) => 1,
+                (2, 3) => 2,
+                (0, 0) => 3,
+                _ => continue,
+            };
+            if let Some(k) = levels.iter().position(|l| (l - p).abs() < 1e-6) {
+                file_step[k][field] = file_step[k][field].min(step);
+            }
+        }
+    }
+    let mut ratio_max = 0.0f64;
+    for (k, fs) in file_step.iter().enumerate() {
+        for (f, &packed) in fs.iter().enumerate() {
+            assert!(
+                packed.is_finite(),
+                "no packing step read for level {k} field {f}"
+            );
+            let ours = q.compact_step(k, f).unwrap();
+            let allowed = if f == 0 { 1.01 * packed } else { packed };
+            assert!(
+                0.5 * ours < allowed,
+                "{} hPa field {f}: 16-bit rounding {} not below the file's step {packed}",
+                levels[k] / 100.0,
+                0.5 * ours
+            );
+            // Heights and temperatures far finer than their packing.
+            assert!(
+                f == 1 || f == 2 || ours < 0.2 * allowed,
+                "{k} {f}: {ours} vs {packed}"
+            );
+            ratio_max = ratio_max.max(0.5 * ours / allowed);
+        }
+    }
+    println!("largest 16-bit rounding / file packing step: {ratio_max:.3}");
+    // And the cube answers the same air to that resolution.
+    let t = 1_777_658_400.0 + 4.0 * 3600.0; // 2026-05-01T22:00Z, f004 of the 18Z run
+    for (lat, lon, alt) in [
+        (38.3, -76.1, 12_345.0),
+        (41.7, -80.2, 3_000.0),
+        (35.0, -70.0, 26_000.0),
+    ] {
+        let a = w.cube().air_at(t, lat, lon, alt).unwrap();
+        let b = q.air_at(t, lat, lon, alt).unwrap();
+        assert!((a.u_mps - b.u_mps).abs() < 0.01 && (a.v_mps - b.v_mps).abs() < 0.01);
+        assert!((a.temperature_k - b.temperature_k).abs() < 0.01);
+    }
+}

@@ -461,3 +461,91 @@ fn inconsistent_member_files_are_refused_naming_the_file() {
     assert!(e.contains("gep03") && e.contains("member 3"), "{e}");
     assert!(e.contains("valid times differ"), "{e}");
 }
+
+/// A field that varies with latitude, longitude, time and height (a jet veering with latitude,
+/// heights and temperatures sloping across the grid), so that its values lie on no round
+/// fixed-point grid: member `p`'s copy, or the deterministic one when `None`.
+fn write_varying(dir: &Path, name: &str, member: Option<(u8, u8)>) -> PathBuf {
+    use habrisk::atmosphere::{pressure_altitude_m, standard_at_geopotential};
+    use habrisk::weather::grib_writer::{Parameter, analytic_run_into};
+    let mut w = Grib2Writer::new();
+    w.member = member.map(|(perturbation, size)| EnsembleMember {
+        kind: if perturbation == 0 { 1 } else { 3 },
+        perturbation,
+        size,
+    });
+    let field = |param: Parameter, p: f64, fh: u32, lat: f64, lon: f64| {
+        let h = pressure_altitude_m(p);
+        let (dy, dx, t) = (lat - 38.0, lon - 282.0, f64::from(fh));
+        if param == Parameter::HGT {
+            h + (15.0 + h / 400.0) * dy.sin() - 7.3 * dx + 3.1 * t
+        } else if param == Parameter::TMP {
+            standard_at_geopotential(h).temperature_k + 1.7 * dx - 0.9 * dy + 0.13 * t
+        } else if param == Parameter::UGRD {
+            6.0 + 22.0 * (-((h - 11_000.0) / 4_000.0).powi(2)).exp() + 1.9 * dy.cos() + 0.3 * t
+        } else {
+            2.3 * dx.sin() + 0.011 * h.sqrt() - 0.7 * dy
+        }
+    };
+    let path = dir.join(name);
+    analytic_run_into(w, run(), &GRID, &HOURS, &GFS_LEVELS_PA, field, None)
+        .unwrap()
+        .write_to(&path)
+        .unwrap();
+    path
+}
+
+#[test]
+fn members_held_in_16_bit_land_where_their_f32_field_lands() {
+    // The control and member 1 carry the same varying field as a deterministic file: with the
+    // paper's wind error at its full scale (nwp_wind_scale = 1) every Monte Carlo member then
+    // flies the same flight in both runs, on f32 fields in one and on 16-bit ones (issue 14's
+    // memory) in the other, so the landings differ by the rounding alone: well under a metre,
+    // not the hundreds of metres an offset or step mixed up between levels would give.
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let det = write_varying(d, "gfs", None);
+    let files = [
+        write_varying(d, "gec00", Some((0, 2))),
+        write_varying(d, "gep01", Some((1, 2))),
+    ];
+    let ens = plan(d, "ens.toml", &files, 40, "nwp_wind_scale = 1.0");
+    let plain = plan(d, "det.toml", &[det], 40, "");
+    let (a, b) = (d.join("a"), d.join("b"));
+    let oa = assess(d, &ens, None, &a, &[]);
+    let ob = assess(d, &plain, None, &b, &[]);
+    assert_eq!(code(&oa), code(&ob), "{}\n{}", stderr(&oa), stderr(&ob));
+    let desc = json(&a.join("summary.json"))["weather"]["description"]
+        .as_str()
+        .unwrap()
+        .to_string();
+    assert!(desc.contains("16-bit fixed point"), "{desc}");
+    let (ha, ra) = csv(&a.join("members.csv"));
+    let (hb, rb) = csv(&b.join("members.csv"));
+    let col = |h: &[String], n: &str| h.iter().position(|x| x == n).unwrap();
+    assert_eq!(ra.len(), 40);
+    assert_eq!(rb.len(), 40);
+    let mut worst_m = 0.0f64;
+    let mut moved = 0.0f64;
+    for (x, y) in ra.iter().zip(&rb) {
+        let f = |r: &[String], h: &[String], n: &str| r[col(h, n)].parse::<f64>().unwrap();
+        let (la, lo) = (f(x, &ha, "end_lat"), f(x, &ha, "end_lon"));
+        let (lb, lob) = (f(y, &hb, "end_lat"), f(y, &hb, "end_lon"));
+        let dn = (la - lb).to_radians() * 6_371_000.0;
+        let de = (lo - lob).to_radians() * 6_371_000.0 * la.to_radians().cos();
+        worst_m = worst_m.max(dn.hypot(de));
+        let dn0 = (la - LAUNCH_LAT).to_radians() * 6_371_000.0;
+        let de0 = (lo - LAUNCH_LON).to_radians() * 6_371_000.0 * la.to_radians().cos();
+        moved = moved.max(dn0.hypot(de0));
+    }
+    println!(
+        "16-bit vs f32 landings: largest distance {worst_m:.3} m, flights up to {moved:.0} m long"
+    );
+    // The flights went somewhere (~100 km), and the 16-bit ones within 1 m of the f32 ones
+    // (measured 0.24 m).
+    assert!(moved > 20_000.0, "{moved}");
+    assert!(
+        worst_m < 1.0,
+        "16-bit members land up to {worst_m:.2} m from their f32 field"
+    );
+}

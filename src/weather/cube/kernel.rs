@@ -5,6 +5,63 @@ use super::*;
 use crate::atmosphere::{G0, R_AIR};
 use crate::weather::OutOfCoverage;
 
+/// The 8 columns of a location, each `levels` records of (z, u, v, T) as stored.
+type Columns<'a, T> = [&'a [[T; NF]]; 8];
+
+/// A stored field value: f32 as decoded, or the integer of 16-bit fixed point.
+trait Stored: Copy {
+    /// Whether values are fixed point (the blend then applies the level's offset and step).
+    const FIXED: bool;
+    fn get(self) -> f64;
+}
+
+impl Stored for f32 {
+    const FIXED: bool = false;
+    #[inline(always)]
+    fn get(self) -> f64 {
+        f64::from(self)
+    }
+}
+
+impl Stored for i16 {
+    const FIXED: bool = true;
+    #[inline(always)]
+    fn get(self) -> f64 {
+        f64::from(self)
+    }
+}
+
+/// The weighted (z, u, v, T) at level `k` over the 8 columns (one cache line per column), SI
+/// units. Fixed-point values are blended as integers and mapped after: with weights summing to
+/// one, Σ wₙ (o + s qₙ) = o + s Σ wₙ qₙ (`scale[k]` holds o and s; unused for f32).
+#[inline(always)]
+fn mix4<T: Stored>(
+    cols: &Columns<T>,
+    w: &[f64; 8],
+    scale: &[[[f64; 2]; NF]],
+    k: usize,
+) -> [f64; 4] {
+    let mut s = [0.0f64; 4];
+    for n in 0..8 {
+        let Some(v) = cols[n].get(k) else {
+            return [f64::NAN; 4];
+        };
+        let wn = w[n];
+        for f in 0..NF {
+            s[f] += wn * v[f].get();
+        }
+    }
+    if T::FIXED {
+        let Some(sk) = scale.get(k) else {
+            return [f64::NAN; 4];
+        };
+        for f in 0..NF {
+            s[f] = sk[f][0] + sk[f][1] * s[f];
+        }
+    }
+    s
+}
+
 /// Horizontal and time location of a point: the 8 column offsets into `data` and their weights.
 #[derive(Clone, Copy, Debug)]
 pub(super) struct Corners {
@@ -155,9 +212,7 @@ impl Cube {
     /// check per column here, then one per level and column in the blends, and fixed-size
     /// records the compiler can blend in vector registers.
     #[inline(always)]
-    pub(super) fn columns_of<'a>(&'a self, c: &Corners) -> Option<[&'a [[f32; NF]]; 8]> {
-        let len = self.levels_pa.len() * NF;
-        let d = &self.data;
+    fn columns_in<'a, T: Stored>(d: &'a [T], len: usize, c: &Corners) -> Option<Columns<'a, T>> {
         let col = |n: usize| Some(d.get(c.base[n]..c.base[n] + len)?.as_chunks::<NF>().0);
         Some([
             col(0)?,
@@ -171,41 +226,27 @@ impl Cube {
         ])
     }
 
-    /// The weighted geometric height at level `k` over the 8 columns (the first of
-    /// [`Self::mix4`]'s sums, alone: for the test of the level search).
+    /// The weighted geometric height at level `k` over the 8 columns of a location (the first
+    /// of [`mix4`]'s sums, alone: for the test of the level search).
     #[cfg(test)]
-    pub(super) fn mix_z(cols: &[&[[f32; NF]]; 8], w: &[f64; 8], k: usize) -> f64 {
-        let mut s = 0.0;
-        for n in 0..8 {
-            s += w[n] * f64::from(cols[n].get(k).map_or(f32::NAN, |v| v[0]));
-        }
-        s
-    }
-
-    /// The weighted (z, u, v, T) at level `k` over the 8 columns (one cache line per column).
-    #[inline(always)]
-    fn mix4(cols: &[&[[f32; NF]]; 8], w: &[f64; 8], k: usize) -> [f64; 4] {
-        let mut s = [0.0f64; 4];
-        for n in 0..8 {
-            let Some(v) = cols[n].get(k) else {
-                return [f64::NAN; 4];
-            };
-            let wn = w[n];
-            for f in 0..NF {
-                s[f] += wn * f64::from(v[f]);
-            }
-        }
-        s
+    pub(super) fn mix_z(&self, c: &Corners, k: usize) -> Option<f64> {
+        let len = self.levels_pa.len() * NF;
+        Some(match &self.data {
+            Fields::F32(d) => mix4(&Self::columns_in(d, len, c)?, &c.w, &[], k)[0],
+            Fields::Q16 { q, scale } => mix4(&Self::columns_in(q, len, c)?, &c.w, scale, k)[0],
+        })
     }
 
     /// Below the lowest level (interpolated height `h0`): wind held, standard lapse rate,
     /// barometric formula p = p₀ (T/T₀)^(g/(R L)) (USSA 1976 eq 33a with L = −6.5 K/km), down to
     /// [`BELOW_LOWEST_MARGIN_M`] under the level.
     #[inline(never)]
-    fn below_lowest(
+    #[allow(clippy::too_many_arguments)]
+    fn below_lowest<T: Stored>(
         &self,
-        cols: &[&[[f32; NF]]; 8],
+        cols: &Columns<T>,
         w: &[f64; 8],
+        scale: &[[[f64; 2]; NF]],
         h0: f64,
         alt_m: f64,
         with_pressure: bool,
@@ -213,7 +254,7 @@ impl Cube {
         if alt_m < h0 - BELOW_LOWEST_MARGIN_M {
             return Err(OutOfCoverage);
         }
-        let [_, u, v, t0] = Self::mix4(cols, w, 0);
+        let [_, u, v, t0] = mix4(cols, w, scale, 0);
         let t = t0 + LAPSE_BELOW_K_PER_M * (h0 - alt_m);
         let p = if with_pressure {
             self.levels_pa[0] * (t / t0).powf(G0 / (R_AIR * LAPSE_BELOW_K_PER_M))
@@ -258,22 +299,33 @@ impl Cube {
             return Err(OutOfCoverage);
         }
         let c = self.locate_in(bracket, t, lat, lon).ok_or(OutOfCoverage)?;
-        let air = self.air_in(bracket, &c, alt_m, needs.pressure)?;
+        let len = self.levels_pa.len() * NF;
+        let air = match &self.data {
+            Fields::F32(d) => {
+                let cols = Self::columns_in(d, len, &c).ok_or(OutOfCoverage)?;
+                self.air_in(bracket, &cols, &c.w, &[], alt_m, needs.pressure)?
+            }
+            Fields::Q16 { q, scale } => {
+                let cols = Self::columns_in(q, len, &c).ok_or(OutOfCoverage)?;
+                self.air_in(bracket, &cols, &c.w, scale, alt_m, needs.pressure)?
+            }
+        };
         let surface = needs.surface.then(|| self.surface_in(&c, t));
         Ok((air, surface))
     }
 
-    /// The vertical part of [`Self::sample_at`] at a located point.
+    /// The vertical part of [`Self::sample_at`] at a located point: its 8 columns `cols`, their
+    /// weights `w`, and the fixed-point scale of 16-bit fields (empty for f32).
     #[inline(always)]
-    fn air_in(
+    fn air_in<T: Stored>(
         &self,
         bracket: &mut Bracket,
-        c: &Corners,
+        cols: &Columns<T>,
+        w: &[f64; 8],
+        scale: &[[[f64; 2]; NF]],
         alt_m: f64,
         with_pressure: bool,
     ) -> Result<CubeAir, OutOfCoverage> {
-        let cols = self.columns_of(c).ok_or(OutOfCoverage)?;
-        let w = &c.w;
         let nlev = self.levels_pa.len();
         // Start from the member's last bracket (or, for a fresh one, the table's guess) and walk
         // to the pair h(lo) ≤ alt ≤ h(lo + 1): the interpolated heights increase with level
@@ -291,16 +343,16 @@ impl Cube {
                 .unwrap_or(0)
         };
         let mut lo = usize::from(start).min(nlev - 2);
-        let mut a = Self::mix4(&cols, w, lo);
+        let mut a = mix4(cols, w, scale, lo);
         while a[0] > alt_m {
             if lo == 0 {
                 bracket.level = Some(0);
-                return self.below_lowest(&cols, w, a[0], alt_m, with_pressure);
+                return self.below_lowest(cols, w, scale, a[0], alt_m, with_pressure);
             }
             lo -= 1;
-            a = Self::mix4(&cols, w, lo);
+            a = mix4(cols, w, scale, lo);
         }
-        let mut b = Self::mix4(&cols, w, lo + 1);
+        let mut b = mix4(cols, w, scale, lo + 1);
         while alt_m > b[0] {
             if lo + 2 >= nlev {
                 // Above the top level.
@@ -308,7 +360,7 @@ impl Cube {
             }
             lo += 1;
             a = b;
-            b = Self::mix4(&cols, w, lo + 1);
+            b = mix4(cols, w, scale, lo + 1);
         }
         bracket.level = Some(lo as u8);
         let hi = lo + 1;

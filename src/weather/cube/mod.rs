@@ -3,7 +3,10 @@
 //!
 //! Storage: one contiguous `Vec<f32>` in the order time → latitude (south to north) → longitude
 //! (west to east) → level (bottom to top) → field (geometric height z, u, v, T). A column's 31
-//! levels are 496 contiguous bytes, so one interpolation touches 8 short runs of memory.
+//! levels are 496 contiguous bytes, so one interpolation touches 8 short runs of memory. The
+//! members of an NWP ensemble are held in 16-bit fixed point instead ([`Cube::compact`], issue
+//! 14: 31 GEFS members in half the memory), in the same order, with a step per level and field
+//! so fine that the rounding stays below the step the GFS files were packed with.
 //!
 //! Interpolation (paper IV; Tawhiri's `interpolate.pyx` does the same):
 //! 1. linear in latitude, longitude and time: the 8 surrounding grid columns get trilinear
@@ -121,7 +124,7 @@ pub struct Cube {
     times_unix_s: Vec<f64>,
     levels_pa: Vec<f64>,
     ln_p: Vec<f64>,
-    data: Vec<f32>,
+    data: Fields,
     terrain_m: Arc<[f32]>,
     albedo: Option<SurfaceSeries>,
     ground_temperature: Option<SurfaceSeries>,
@@ -129,6 +132,45 @@ pub struct Cube {
     /// [`GUESS_BASE_M`], from the cube's mean level heights; the search then walks from it.
     guess: Vec<u8>,
 }
+
+/// The isobaric fields (z, u, v, T per level of every column), in the storage order of the
+/// module doc.
+#[derive(Clone, Debug)]
+enum Fields {
+    /// As decoded.
+    F32(Vec<f32>),
+    /// 16-bit fixed point: the value of field `f` at level `k` is `scale[k][f][0] +
+    /// scale[k][f][1] · q` (offset and step, SI units); see [`Cube::compact`].
+    Q16 {
+        q: Vec<i16>,
+        scale: Vec<[[f64; 2]; NF]>,
+    },
+}
+
+impl Fields {
+    /// Bytes of the stored values.
+    fn bytes(&self) -> usize {
+        match self {
+            Fields::F32(d) => 4 * d.len(),
+            Fields::Q16 { q, scale } => 2 * q.len() + std::mem::size_of_val(scale.as_slice()),
+        }
+    }
+
+    /// The value at storage index `n` (level `k`, field `f` of its column), SI units.
+    fn value(&self, n: usize, nlev: usize) -> Option<f64> {
+        match self {
+            Fields::F32(d) => d.get(n).map(|v| f64::from(*v)),
+            Fields::Q16 { q, scale } => {
+                let [off, step] = scale[(n / NF) % nlev][n % NF];
+                q.get(n).map(|v| off + step * f64::from(*v))
+            }
+        }
+    }
+}
+
+/// The largest magnitude of a 16-bit fixed-point value (±32 767: symmetric, so the offset is the
+/// midpoint of the range).
+const Q16_MAX: f64 = 32_767.0;
 
 /// Altitude bins of the level guess table, m.
 const GUESS_BIN_M: f64 = 250.0;
@@ -246,7 +288,7 @@ impl Cube {
             times_unix_s,
             levels_pa,
             ln_p,
-            data,
+            data: Fields::F32(data),
             terrain_m: terrain_m.into(),
             albedo,
             ground_temperature,
@@ -295,15 +337,108 @@ impl Cube {
         Arc::ptr_eq(&self.terrain_m, &other.terrain_m)
     }
 
-    /// Bytes of this member's own fields (`data` only: the grid may be shared).
+    /// Bytes of this member's own fields (the isobaric fields only: the grid may be shared).
     pub fn field_bytes(&self) -> usize {
-        4 * self.data.len()
+        self.data.bytes()
     }
 
     /// Memory held by the cube's arrays, bytes.
     pub fn memory_bytes(&self) -> usize {
         let s = |o: &Option<SurfaceSeries>| o.as_ref().map_or(0, |s| s.values.len());
-        4 * (self.data.len() + self.terrain_m.len() + s(&self.albedo) + s(&self.ground_temperature))
+        self.data.bytes()
+            + 4 * (self.terrain_m.len() + s(&self.albedo) + s(&self.ground_temperature))
+    }
+
+    /// Whether the fields are held in 16-bit fixed point ([`Cube::compact`]).
+    pub fn is_compact(&self) -> bool {
+        matches!(self.data, Fields::Q16 { .. })
+    }
+
+    /// The largest rounding of the 16-bit fields, per field (z m, u m/s, v m/s, T K): half the
+    /// largest step over the levels; `None` for f32 fields.
+    pub fn compact_max_rounding(&self) -> Option<[f64; NF]> {
+        match &self.data {
+            Fields::F32(_) => None,
+            Fields::Q16 { scale, .. } => Some(scale.iter().fold([0.0; NF], |mut m, s| {
+                for f in 0..NF {
+                    m[f] = m[f].max(0.5 * s[f][1]);
+                }
+                m
+            })),
+        }
+    }
+
+    /// The fixed-point step of field `field` (0 z / 1 u / 2 v / 3 T) at level `level`, SI units
+    /// (the largest rounding is half of it); `None` for f32 fields.
+    pub fn compact_step(&self, level: usize, field: usize) -> Option<f64> {
+        match &self.data {
+            Fields::F32(_) => None,
+            Fields::Q16 { scale, .. } => scale.get(level)?.get(field).map(|s| s[1]),
+        }
+    }
+
+    /// Hold the isobaric fields in 16-bit fixed point, halving their memory (issue 14: the 31
+    /// members of a GEFS ensemble). Per level `k` and field `f` the values of every column and
+    /// time span [min, max]; they are stored as `q = round((x − mid) / step)` with `mid` the
+    /// midpoint and `step = (max − min) / (2 · 32 767)`, so `|x − (mid + step·q)| ≤ step / 2 =
+    /// (max − min) / 131 068`. On the real GFS DC files that rounding is below the step NCEP
+    /// packed each field with (0.001 m/s winds: at most 0.86 of it at the jet levels; heights
+    /// and temperatures under 0.07 and 0.005 of theirs; tests/grib_noaa_files.rs), and far
+    /// below a forecast's error. The interpolation blends the stored integers with the same
+    /// weights and applies
+    /// the level's offset and step after (exact: the weights sum to 1), so the kernel does the
+    /// same work on half the bytes.
+    ///
+    /// Returns `Err` with the reason, leaving the cube as it was, if the rounded heights would
+    /// no longer increase with level in some column (two levels closer than a step: no real
+    /// atmosphere, but the kernel's bracket search relies on it).
+    pub fn compact(&mut self) -> Result<(), String> {
+        let Fields::F32(d) = &self.data else {
+            return Ok(());
+        };
+        let nlev = self.levels_pa.len();
+        let mut range = vec![[[f64::INFINITY, f64::NEG_INFINITY]; NF]; nlev];
+        for col in d.chunks_exact(nlev * NF) {
+            for (k, r) in range.iter_mut().enumerate() {
+                for (f, rf) in r.iter_mut().enumerate() {
+                    let x = f64::from(col[k * NF + f]);
+                    rf[0] = rf[0].min(x);
+                    rf[1] = rf[1].max(x);
+                }
+            }
+        }
+        let scale: Vec<[[f64; 2]; NF]> = range
+            .iter()
+            .map(|r| {
+                r.map(|[lo, hi]| {
+                    // A constant field (a uniform test wind) gets step 0: held exactly.
+                    let half = 0.5 * (hi - lo);
+                    [lo + half, half / Q16_MAX]
+                })
+            })
+            .collect();
+        let mut q = Vec::with_capacity(d.len());
+        for col in d.chunks_exact(nlev * NF) {
+            for (k, s) in scale.iter().enumerate() {
+                for (f, [off, step]) in s.iter().enumerate() {
+                    let x = f64::from(col[k * NF + f]);
+                    let n = if *step > 0.0 { (x - off) / step } else { 0.0 };
+                    q.push(n.round().clamp(-Q16_MAX, Q16_MAX) as i16);
+                }
+            }
+        }
+        let z = |c: &[i16], k: usize| scale[k][0][0] + scale[k][0][1] * f64::from(c[k * NF]);
+        for (c, col) in q.chunks_exact(nlev * NF).enumerate() {
+            if let Some(k) = (1..nlev).find(|&k| z(col, k) <= z(col, k - 1)) {
+                return Err(format!(
+                    "16-bit heights would not increase from level {} to {} in column {c}",
+                    k - 1,
+                    k
+                ));
+            }
+        }
+        self.data = Fields::Q16 { q, scale };
+        Ok(())
     }
 
     /// The box and time interval the cube covers.
@@ -336,8 +471,11 @@ impl Cube {
         }
         let nlev = self.levels_pa.len();
         self.data
-            .get((((t * a.nlat + i) * a.nlon + j) * nlev + k) * NF + field)
-            .copied()
+            .value(
+                (((t * a.nlat + i) * a.nlon + j) * nlev + k) * NF + field,
+                nlev,
+            )
+            .map(|v| v as f32)
     }
 }
 

@@ -114,7 +114,9 @@ pub fn load_gfs_ensemble(
             out
         }
     };
-    let mut built = build_members(&scans, chosen, crop, run)?;
+    // Two or more members: each held in 16-bit fixed point (Cube::compact; issue 14's memory).
+    let compact = chosen.len() >= 2;
+    let mut built = build_members(&scans, chosen, crop, run, compact)?;
     if built.len() < 2 {
         // One member (or deterministic files): a deterministic run on that field.
         return match built.pop() {
@@ -146,9 +148,39 @@ pub fn load_gfs_ensemble(
             }
             acc
         });
+    let rounding = members
+        .iter()
+        .filter_map(|(_, w)| w.cube().compact_max_rounding())
+        .reduce(|a, b| std::array::from_fn(|f| a[f].max(b[f])));
+    let compact = members
+        .iter()
+        .filter(|(_, w)| w.cube().is_compact())
+        .count();
+    // Three significant digits (0 when a field is held exactly, e.g. uniform).
+    let sig = |x: f64| {
+        if x > 0.0 {
+            format!("{x:.*}", (2 - x.log10().floor() as i64).max(0) as usize)
+        } else {
+            "0".to_string()
+        }
+    };
+    let held = match rounding {
+        Some([z, u, v, t]) => format!(
+            "fields {}held in 16-bit fixed point (largest rounding {} m, {} m/s, {} K)",
+            if compact < members.len() {
+                format!("of {compact} of the members ")
+            } else {
+                String::new()
+            },
+            sig(z),
+            sig(u.max(v)),
+            sig(t)
+        ),
+        None => "fields held as f32".to_string(),
+    };
     info.description = format!(
         "NWP ensemble of {} members (perturbation numbers {}), Monte Carlo member i flies member \
-         i mod {}; nominal flight on {}: {}",
+         i mod {}, {held}; nominal flight on {}: {}",
         members.len(),
         members
             .iter()

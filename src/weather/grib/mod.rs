@@ -248,20 +248,28 @@ pub fn load_gfs_members(
 ) -> Result<Vec<(Option<EnsembleMember>, GfsWeather)>> {
     let scans = scan_all(paths)?;
     let members = members_of(&scans)?;
-    build_members(&scans, members, crop, run)
+    build_members(&scans, members, crop, run, false)
 }
 
 /// Build the cubes of `members` (checked to share one grid, levels and valid times; the grid
-/// description is then held once, [`Cube::share_grid`]).
+/// description is then held once, [`Cube::share_grid`]). With `compact` each member's fields
+/// go to 16-bit fixed point as soon as it is built ([`Cube::compact`]), so the f32 fields of
+/// only one member are held at a time.
 fn build_members(
     scans: &[FileScan],
     members: Vec<Option<EnsembleMember>>,
     crop: Option<&CropRegion>,
     run: Option<DateTime<Utc>>,
+    compact: bool,
 ) -> Result<Vec<(Option<EnsembleMember>, GfsWeather)>> {
     let mut out: Vec<(Option<EnsembleMember>, GfsWeather)> = Vec::with_capacity(members.len());
     for m in members {
         let mut w = build(scans, m, crop, run)?;
+        if compact {
+            // A cube whose rounded heights would cross between levels keeps its f32 fields
+            // (Cube::compact leaves it unchanged): the memory saving is lost, nothing else.
+            let _ = w.cube.compact();
+        }
         if let Some((m0, w0)) = out.first() {
             let (a, b) = (w0.cube(), w.cube());
             let what = if a.axes() != b.axes() {
