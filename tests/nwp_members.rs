@@ -285,6 +285,13 @@ fn per_member_zone_probabilities_say_which_forecast_drives_the_risk() {
         "{text}"
     );
     assert!(text.contains("law of total variance"), "{text}");
+    // The map draws each NWP member's landing cluster and says so in its legend.
+    assert!(
+        text.contains(
+            "NWP member's landings: centroid (perturbation number), circle of rms spread"
+        ),
+        "{text}"
+    );
     assert!(
         text.contains("Zone EAST: landing and entry by NWP member"),
         "{text}"

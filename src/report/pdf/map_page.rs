@@ -1,5 +1,6 @@
 //! The map page: zones, the landing heat map, sample paths, launch, graticule and scale bar.
 
+use super::map_overlay::{LegendEntry, nwp_clusters};
 use super::*;
 
 /// Page frame of the map, pt.
@@ -224,6 +225,12 @@ pub(super) fn map_page(data: &ReportData) -> (Canvas, RawImage) {
     c.polyline(&nominal);
     c.stroke(BLACK, 1.4);
     c.polyline(&nominal);
+
+    // The NWP members' landing clusters (issue 14).
+    let clusters = data
+        .nwp
+        .as_ref()
+        .is_some_and(|b| nwp_clusters(&mut c, &frame, b));
 
     // Members of unknown fate: their last known position as small orange crosses.
     c.stroke((0.95, 0.45, 0.0), 0.8);
@@ -497,6 +504,11 @@ pub(super) fn map_page(data: &ReportData) -> (Canvas, RawImage) {
             "sample path over/under a restricted zone, outside its band (no entry)".into(),
         ));
     }
+    if clusters {
+        entries.push(LegendEntry::Ring(
+            "NWP member's landings: centroid (perturbation number), circle of rms spread".into(),
+        ));
+    }
     entries.push(LegendEntry::Launch);
     if !unknown.is_empty() {
         entries.push(LegendEntry::Cross(
@@ -749,70 +761,4 @@ fn edge_point(frame: &MapFrame, bearing: f64) -> (f32, f32) {
         f32::INFINITY
     });
     (cx + t * ux, cy + t * uy)
-}
-
-/// One entry of the map's legend.
-enum LegendEntry {
-    Swatch(Rgb3, String),
-    Line(Rgb3, f32, String),
-    Launch,
-    Cross(String),
-    Arrow(String),
-}
-
-impl LegendEntry {
-    fn label(&self) -> &str {
-        match self {
-            LegendEntry::Swatch(_, l)
-            | LegendEntry::Line(_, _, l)
-            | LegendEntry::Cross(l)
-            | LegendEntry::Arrow(l) => l,
-            LegendEntry::Launch => "launch",
-        }
-    }
-    fn draw(&self, c: &mut Canvas, x: f32, y: f32) {
-        match self {
-            LegendEntry::Swatch(fill, _) => {
-                c.fill(*fill);
-                c.rect(x, y - 1.0, 12.0, 8.0, PaintMode::Fill);
-            }
-            LegendEntry::Line(colour, width, _) => {
-                c.stroke(*colour, *width);
-                c.polyline(&[(x, y + 3.0), (x + 12.0, y + 3.0)]);
-            }
-            LegendEntry::Launch => {
-                c.fill(BLACK);
-                c.polygon(
-                    &[vec![
-                        (x + 1.0, y - 1.0),
-                        (x + 11.0, y - 1.0),
-                        (x + 6.0, y + 8.0),
-                    ]],
-                    PaintMode::Fill,
-                );
-            }
-            LegendEntry::Cross(_) => {
-                c.stroke((0.95, 0.45, 0.0), 0.8);
-                c.polyline(&[(x + 3.0, y), (x + 9.0, y + 6.0)]);
-                c.polyline(&[(x + 3.0, y + 6.0), (x + 9.0, y)]);
-            }
-            LegendEntry::Arrow(_) => {
-                c.stroke(RESTRICTED, 1.2);
-                c.fill(RESTRICTED);
-                c.polyline(&[(x, y + 3.0), (x + 8.0, y + 3.0)]);
-                c.polygon(
-                    &[vec![(x + 12.0, y + 3.0), (x + 7.0, y + 6.0), (x + 7.0, y)]],
-                    PaintMode::Fill,
-                );
-            }
-        }
-        c.text(
-            x + 16.0,
-            y,
-            BuiltinFont::Helvetica,
-            7.5,
-            BLACK,
-            self.label(),
-        );
-    }
 }

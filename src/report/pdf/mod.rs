@@ -23,6 +23,7 @@ mod decision_page;
 mod distributions_page;
 mod draw;
 mod hindcast_page;
+mod map_overlay;
 mod map_page;
 mod nwp_page;
 mod provenance_page;
