@@ -181,3 +181,63 @@ fn a_morrison_sphere_in_the_stokes_regime_falls_at_the_stokes_speed() {
     );
     assert!((t.reynolds - 0.01).abs() < 1e-6, "Re {}", t.reynolds);
 }
+
+/// `PhysicalAscent`'s equality is "the same parameters (the cache is not compared)": so it is
+/// reflexive — a clone, and the original after it has been evaluated (its cache filled), equal
+/// the original — and an ascent with another gas mass or payload is another ascent.
+/// (Caught: `ascent.rs:92` `gas_mass_kg == other.gas_mass_kg` → `!=`, which made every ascent
+/// unequal to itself; no flight compares ascents.)
+#[test]
+fn an_ascent_equals_its_clone_and_not_an_ascent_with_other_masses() {
+    use habrisk::flight::{Conditions, FlightState, VerticalModel};
+    use habrisk::physics::ascent::PhysicalAscent;
+    use habrisk::physics::gas::{GasProperties, HELIUM};
+    use habrisk::physics::thermal::LATEX_FILM;
+    static GAS: GasProperties = HELIUM;
+    let make = |gas_kg: f64, payload_kg: f64| {
+        PhysicalAscent::new(
+            &GAS,
+            gas_kg,
+            1.5,
+            payload_kg,
+            DragModel::Constant(0.25),
+            1.0,
+            9.44,
+            Some(LATEX_FILM),
+        )
+    };
+    let a = make(0.6, 2.0);
+    let copy = a.clone();
+    assert!(a == copy);
+    let air = habrisk::atmosphere::standard_at(100.0);
+    let at = Conditions {
+        time_unix_s: 1_777_730_400.0,
+        air: habrisk::weather::AirState {
+            wind_east_mps: 0.0,
+            wind_north_mps: 0.0,
+            temperature_k: air.temperature_k,
+            pressure_pa: air.pressure_pa,
+            density_kg_m3: air.density_kg_m3,
+        },
+        surface: habrisk::weather::SurfaceState {
+            terrain_m: 0.0,
+            albedo: None,
+            ground_temperature_k: None,
+        },
+    };
+    let state = FlightState {
+        t_s: 0.0,
+        lat_deg: 52.0,
+        lon_deg: 0.0,
+        alt_m: 100.0,
+        gas_temperature_k: 288.0,
+        film_temperature_k: 288.0,
+    };
+    assert!(a.rates(&state, &at).vertical_speed_mps > 0.0);
+    assert!(
+        a == copy,
+        "an evaluated ascent (cache filled) still equals its clone"
+    );
+    assert!(a != make(0.61, 2.0), "another gas mass");
+    assert!(a != make(0.6, 2.1), "another payload");
+}
