@@ -116,3 +116,112 @@ fn a_model_without_thermal_rates_reports_the_launch_temperatures() {
     assert_eq!(r.status, FlightStatus::Landed);
     assert!(points > 40, "{points} points");
 }
+
+/// The haversine distance on the sphere of R = 6 371 009 m (`atmosphere::R_EARTH`, the IUGG
+/// mean radius) is R times the central angle: one degree along a meridian is R·π/180 =
+/// 111 195.08 m, equator to pole R·π/2 = 10 007 557.5 m, and a quarter of the equator the
+/// same. (Caught: `log/analysis.rs:80` `dp / 2.0` → `dp * 2.0` in `ground_distance_m`, the
+/// log's landing distance and the hindcast's landing error; the log tests move their points
+/// only east.)
+#[test]
+fn the_ground_distance_is_the_radius_times_the_central_angle() {
+    use habrisk::flight::log::analysis::ground_distance_m;
+    let r = 6_371_009.0_f64;
+    let one_degree = r * std::f64::consts::PI / 180.0;
+    assert!(
+        (one_degree - 111_195.08).abs() < 0.01,
+        "hand value {one_degree}"
+    );
+    let quarter = r * std::f64::consts::FRAC_PI_2;
+    assert!((quarter - 10_007_557.5).abs() < 0.1, "hand value {quarter}");
+    for (lat1, lon1, lat2, lon2, expect) in [
+        (40.0, -104.0, 41.0, -104.0, one_degree),
+        (-0.5, 10.0, 0.5, 10.0, one_degree),
+        (0.0, 0.0, 90.0, 0.0, quarter),
+        (0.0, -45.0, 0.0, 45.0, quarter),
+    ] {
+        let d = ground_distance_m(lat1, lon1, lat2, lon2);
+        assert!(
+            (d - expect).abs() < 1e-6 * expect,
+            "({lat1}, {lon1}) → ({lat2}, {lon2}): {d} m, expected {expect} m"
+        );
+    }
+}
+
+/// A log whose descent slows as it falls, sampled at every whole kilometre: burst at 5 000 m
+/// at t = 1 000 s, then 20, 16, 12, 8 and 5 m/s through the bands 5–4, 4–3, 3–2, 2–1 and 1–0
+/// km (50, 62.5, 83.33, 125 and 200 s). Each band's rate is then exactly its own speed, by
+/// hand. (Caught: `log/analysis.rs:206` `a.alt_m >= z` → `<` in `first_crossing`, which took
+/// each crossing from the first segment below it, extrapolated — the same time on the
+/// constant-rate logs of the other tests, 1 000 m / 62.5 s = 16 m/s for the top band here.)
+#[test]
+fn a_descent_that_slows_has_the_rate_of_each_band() {
+    use habrisk::flight::log::analysis::metrics;
+    use habrisk::flight::log::{FlightFill, FlightLog, LogSample};
+    let sample = |t: f64, alt: f64| LogSample {
+        time_unix_s: t,
+        lat_deg: 40.0,
+        lon_deg: -104.0 + t * 1e-5,
+        alt_m: alt,
+        pressure_pa: None,
+        temperature_k: None,
+    };
+    // Up at 5 m/s from the ground to 5 000 m, one sample each 100 s.
+    let mut samples: Vec<LogSample> = (0..=10)
+        .map(|k| sample(100.0 * k as f64, 500.0 * k as f64))
+        .collect();
+    let speeds = [20.0, 16.0, 12.0, 8.0, 5.0];
+    let (mut t, mut z) = (1_000.0, 5_000.0);
+    for v in speeds {
+        t += 1_000.0 / v;
+        z -= 1_000.0;
+        samples.push(sample(t, z));
+    }
+    let log = FlightLog {
+        source: "slowing.csv".into(),
+        name: "slowing".into(),
+        samples,
+        fill: FlightFill::default(),
+    };
+    let m = metrics(&log).unwrap();
+    assert_eq!(m.burst.map(|b| b.alt_m), Some(5_000.0));
+    assert!((m.descent_time_s.unwrap() - 520.833_333).abs() < 1e-5);
+    let bands: Vec<(f64, f64)> = m
+        .descent_bands
+        .iter()
+        .map(|b| (b.bottom_m, b.rate_mps))
+        .collect();
+    assert_eq!(bands.len(), 5, "{bands:?}");
+    for (bottom, rate) in bands {
+        let expect = speeds[4 - (bottom / 1_000.0) as usize];
+        assert!(
+            (rate - expect).abs() < 1e-9,
+            "band from {bottom} m: {rate} m/s, expected {expect} m/s"
+        );
+    }
+    for b in &m.ascent_bands {
+        assert!((b.rate_mps - 5.0).abs() < 1e-9, "{b:?}");
+    }
+}
+
+/// `flight_list_names` reads the EOSS `flightlist.csv` (one row per balloon, so a flight with
+/// two balloons has two rows) and names each flight once, in the order listed; the fields are
+/// trimmed. The list below is written by hand, so its names are the expectation. (Caught:
+/// `log/eoss.rs:252` `read_table` → a one-cell `xyzzy` table; only the `../shared` tests read
+/// an EOSS list, and they are ignored without the data.)
+#[test]
+fn the_eoss_flight_list_names_each_flight_once_in_order() {
+    use habrisk::flight::log::eoss::flight_list_names;
+    let dir = tempfile::tempdir().unwrap();
+    let list = dir.path().join("flightlist.csv");
+    std::fs::write(
+        &list,
+        "flight, balloon, neckload\nEOSS-300, 1500gm, 6.1\nEOSS-301 , 3000gm, 9.0\n\
+         EOSS-301, 3000gm, 9.0\n, 800gm, 2.0\nEOSS-299, 1200gm, 5.5\n",
+    )
+    .unwrap();
+    assert_eq!(
+        flight_list_names(&list).unwrap(),
+        ["EOSS-300", "EOSS-301", "EOSS-299"]
+    );
+}
