@@ -20,7 +20,7 @@ use std::sync::Mutex;
 use crate::flight::{Conditions, FlightState, VerticalModel, VerticalRates};
 
 use super::balloon::{Canopy, canopy};
-use super::drag::{DragModel, terminal_speed};
+use super::drag::{DragModel, PreparedDrag};
 use super::gas::GasProperties;
 use super::sun::{SunTable, sun_position};
 use super::thermal::{
@@ -68,6 +68,8 @@ pub struct PhysicalAscent {
     balloon_mass_kg: f64,
     payload_mass_kg: f64,
     drag: DragModel,
+    /// `drag` with its constants computed once (the same values, see [`PreparedDrag`]).
+    prepared_drag: PreparedDrag,
     drag_scale: f64,
     burst_diameter_m: f64,
     /// The film, when the thermal model is on.
@@ -134,6 +136,7 @@ impl PhysicalAscent {
             balloon_mass_kg,
             payload_mass_kg,
             drag,
+            prepared_drag: PreparedDrag::new(drag),
             drag_scale,
             burst_diameter_m,
             film,
@@ -209,14 +212,15 @@ impl PhysicalAscent {
         // eq 19 with C_d(Re(w)).
         let net_force_n =
             crate::atmosphere::G0 * (air.density_kg_m3 * c.volume_m3 - self.system_mass_kg());
-        let w = terminal_speed(
-            self.drag,
+        // μ∞ once: eq 14 here and the outside convection below.
+        let air_viscosity_pa_s = sutherland_air_viscosity_pa_s(air.temperature_k);
+        let w = self.prepared_drag.terminal_speed(
             self.drag_scale,
             net_force_n,
             air.density_kg_m3,
             c.radius_m,
             c.area_m2,
-            sutherland_air_viscosity_pa_s(air.temperature_k),
+            air_viscosity_pa_s,
         );
         out.net_force_n = net_force_n;
         out.reynolds = w.reynolds;
@@ -256,7 +260,14 @@ impl PhysicalAscent {
                 film_temperature_k: state.film_temperature_k,
                 gas_temperature_k: t_g,
             };
-            let balance = FilmBalance::new(film, self.gas, air, &rad, &canopy_state);
+            let balance = FilmBalance::with_air_viscosity(
+                film,
+                self.gas,
+                air,
+                air_viscosity_pa_s,
+                &rad,
+                &canopy_state,
+            );
             let (q, slopes) = balance.flows_and_slopes(state.film_temperature_k);
             // eq 4: the film's mass is the balloon's.
             out.rates.film_temperature_rate_k_per_s =

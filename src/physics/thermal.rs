@@ -302,10 +302,10 @@ struct Convection {
 impl Convection {
     /// Outside (eq 12): the larger of natural and forced convection, properties of the air at
     /// its temperature, length scale the diameter.
-    fn air(air: &AirState, radius_m: f64, airspeed_mps: f64) -> Convection {
+    /// `mu` is the air's viscosity, [`sutherland_air_viscosity_pa_s`] at its temperature.
+    fn air(air: &AirState, mu: f64, radius_m: f64, airspeed_mps: f64) -> Convection {
         let t = air.temperature_k;
         let d = 2.0 * radius_m;
-        let mu = sutherland_air_viscosity_pa_s(t);
         let k = air_thermal_conductivity_w_per_m_k(t);
         let pr = AIR_CP_J_PER_KG_K * mu / k;
         // Re on the diameter, the same as eq 14's 2ρ r v/μ.
@@ -364,7 +364,9 @@ impl Convection {
 /// External heat-transfer coefficient h_ca of eq 12, W/(m²·K): the larger of natural and forced
 /// convection, properties of the air at its temperature, length scale the diameter.
 pub fn air_convection_coefficient(air: &AirState, state: &CanopyState) -> f64 {
-    Convection::air(air, state.radius_m, state.airspeed_mps).coefficient(state.film_temperature_k)
+    let mu = sutherland_air_viscosity_pa_s(air.temperature_k);
+    Convection::air(air, mu, state.radius_m, state.airspeed_mps)
+        .coefficient(state.film_temperature_k)
 }
 
 /// Internal heat-transfer coefficient h_cg of eq 13, W/(m²·K): natural convection of the gas
@@ -408,6 +410,20 @@ impl FilmBalance {
         rad: &Radiation,
         state: &CanopyState,
     ) -> FilmBalance {
+        let mu = sutherland_air_viscosity_pa_s(air.temperature_k);
+        Self::with_air_viscosity(film, gas, air, mu, rad, state)
+    }
+
+    /// [`Self::new`] with the air's viscosity (Pa·s, [`sutherland_air_viscosity_pa_s`] at
+    /// `air.temperature_k`) already known: the ascent computes it once for eq 14 and eq 12.
+    pub fn with_air_viscosity(
+        film: &FilmProperties,
+        gas: &GasProperties,
+        air: &AirState,
+        air_viscosity_pa_s: f64,
+        rad: &Radiation,
+        state: &CanopyState,
+    ) -> FilmBalance {
         let r = state.radius_m;
         let area = 4.0 * PI * r * r; // whole canopy, m²
         let a_down = area * rad.earth_view_fraction; // eq 8, m²
@@ -426,7 +442,7 @@ impl FilmBalance {
             sky_ir_w: a_up * rad.sky_ir_w_m2 * ir_fraction,
             // eq 11: 4π r² σ α_IR [2 − α_IR(1 + r_eff)], times T_f⁴ in `flows`
             emission_w_per_k4: area * STEFAN_BOLTZMANN * film.ir_emission_factor(),
-            air: Convection::air(air, r, state.airspeed_mps),
+            air: Convection::air(air, air_viscosity_pa_s, r, state.airspeed_mps),
             gas: Convection::gas(gas, air.pressure_pa, state.gas_temperature_k, r),
         }
     }
