@@ -20,6 +20,7 @@ pub mod plan;
 pub mod regulation;
 pub mod report;
 pub mod stats;
+pub mod fastmath;
 pub mod weather;
 
 pub use error::{Error, Result};

@@ -22,11 +22,10 @@
 //! `left_coverage` (never clamped).
 
 use std::cell::Cell;
-use std::f64::consts::FRAC_PI_2;
-use std::sync::OnceLock;
 
 use super::{Conditions, FlightState, PathPoint, VerticalModel};
 use crate::atmosphere::R_EARTH;
+use crate::fastmath::cos_deg;
 use crate::outcome::FlightStatus;
 use crate::weather::{Bracket, Needs, OutOfCoverage, SurfaceState, Weather};
 
@@ -140,50 +139,6 @@ const FILM: usize = 4;
 /// 180/π.
 const DEGREES_PER_RADIAN: f64 = 180.0 / std::f64::consts::PI;
 
-/// Spacing of the anchors of [`cos_deg`], rad.
-const COS_ANCHOR_STEP_RAD: f64 = 1.0 / 1024.0;
-
-/// (φₖ, cos φₖ, sin φₖ) at φₖ = k/1024 − π/2, k = 0..=3217: anchors over [−π/2, π/2].
-fn cos_anchors() -> &'static [(f64, f64, f64)] {
-    static ANCHORS: OnceLock<Vec<(f64, f64, f64)>> = OnceLock::new();
-    ANCHORS.get_or_init(|| {
-        let n = (std::f64::consts::PI / COS_ANCHOR_STEP_RAD).ceil() as usize + 1;
-        (0..n)
-            .map(|k| {
-                let phi = k as f64 * COS_ANCHOR_STEP_RAD - FRAC_PI_2;
-                (phi, phi.cos(), phi.sin())
-            })
-            .collect()
-    })
-}
-
-/// cos of a latitude in degrees, |lat| ≤ 90, by the angle-addition formula from the nearest
-/// anchor φₖ: cos(φₖ + δ) = cos φₖ cos δ − sin φₖ sin δ with |δ| ≤ 1/2048 rad and the Taylor
-/// series (Abramowitz & Stegun 4.3.65–66) of cos δ − 1 to δ⁴ and of sin δ to δ⁵ (truncation
-/// errors ≤ δ⁶/6! ≈ 2e-23 and ≤ δ⁷/7! ≈ 1e-27, far below the rounding of the result). A libm
-/// `cos` call had been 12 % of the standard profile's time; this is a table read and a few
-/// multiplications on the evaluation's critical path. The test
-/// `cos_deg_matches_the_library_cosine` bounds the difference from `f64::cos` by 2e-16.
-fn cos_deg(lat_deg: f64) -> f64 {
-    let phi = lat_deg.to_radians();
-    // Nearest anchor: for a non-negative argument, truncation of x + 0.5 rounds to nearest.
-    let x = (phi + FRAC_PI_2) * (1.0 / COS_ANCHOR_STEP_RAD) + 0.5;
-    let anchors = cos_anchors();
-    let anchor = if x >= 0.0 && x < anchors.len() as f64 {
-        anchors.get(x as i32 as usize)
-    } else {
-        None
-    };
-    let Some(&(phi_k, cos_k, sin_k)) = anchor else {
-        return phi.cos();
-    };
-    let d = phi - phi_k;
-    let d2 = d * d;
-    let cos_m1 = d2 * (-0.5 + d2 * (1.0 / 24.0));
-    let sin_d = d + d * d2 * (-1.0 / 6.0 + d2 * (1.0 / 120.0));
-    cos_k + (cos_k * cos_m1 - sin_k * sin_d)
-}
-
 /// An evaluated point: the derivative and the conditions it was computed under.
 #[derive(Clone, Copy)]
 struct Eval {
@@ -251,9 +206,9 @@ impl ExponentialWeights {
         let (p1, p2, p3) = phi123(z);
         let (half_p1, _, _) = phi123(0.5 * z);
         ExponentialWeights {
-            half_decay: (0.5 * z).exp(),
+            half_decay: crate::fastmath::exp(0.5 * z),
             half_gain: 0.5 * h * half_p1,
-            decay: z.exp(),
+            decay: crate::fastmath::exp(z),
             w1: h * (p1 - 3.0 * p2 + 4.0 * p3),
             w23: h * (p2 - 2.0 * p3),
             w4: h * (4.0 * p3 - p2),
@@ -774,30 +729,5 @@ mod tests {
             diverged.is_nan() || (diverged - exact).abs() > 1.0,
             "{diverged}"
         );
-    }
-
-    #[test]
-    fn cos_deg_matches_the_library_cosine() {
-        let mut worst = 0.0f64;
-        // Every 1e-4° over the whole range, plus the anchors' neighbourhoods and the poles.
-        let mut lats: Vec<f64> = (0..=1_800_000).map(|i| -90.0 + 1e-4 * i as f64).collect();
-        for k in 0..cos_anchors().len() {
-            let a = (k as f64 * COS_ANCHOR_STEP_RAD - FRAC_PI_2).to_degrees();
-            lats.extend([
-                a - 1e-9,
-                a,
-                a + 1e-9,
-                a + 0.5 * COS_ANCHOR_STEP_RAD.to_degrees(),
-            ]);
-        }
-        lats.extend([-90.0, 90.0, 0.0, 89.999_999, -89.999_999]);
-        for lat in lats.into_iter().filter(|l| l.abs() <= 90.0) {
-            let exact = lat.to_radians().cos();
-            worst = worst.max((cos_deg(lat) - exact).abs());
-        }
-        assert!(worst < 2e-16, "{worst:e}");
-        // Sign and value at known angles.
-        assert!((cos_deg(60.0) - 0.5).abs() < 3e-16);
-        assert!(cos_deg(90.0).abs() < 1e-16);
     }
 }

@@ -29,7 +29,8 @@ pub fn descent_speed_mps(ballistic_coefficient_m2_per_kg: f64, density_kg_m3: f6
 }
 
 /// Descent speed (positive, m/s) at density ρ for a ballistic coefficient and a density exponent
-/// k: v₀ (ρ₀/ρ)^k with v₀ the eq 16 speed at sea-level density ρ₀. k = ½ is eq 16 itself.
+/// k: v₀ (ρ₀/ρ)^k with v₀ the eq 16 speed at sea-level density ρ₀. k = ½ is eq 16 itself. (The
+/// power by [`crate::fastmath::powf`], within 1e-15 of `f64::powf`.)
 pub fn descent_speed_with_exponent_mps(
     ballistic_coefficient_m2_per_kg: f64,
     density_kg_m3: f64,
@@ -39,7 +40,7 @@ pub fn descent_speed_with_exponent_mps(
         return descent_speed_mps(ballistic_coefficient_m2_per_kg, density_kg_m3);
     }
     descent_speed_mps(ballistic_coefficient_m2_per_kg, RHO0)
-        * (RHO0 / density_kg_m3).powf(density_exponent)
+        * crate::fastmath::powf(RHO0 / density_kg_m3, density_exponent)
 }
 
 /// The descent stage: terminal speed at the local density, ends on the ground.

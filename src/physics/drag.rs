@@ -166,7 +166,7 @@ impl LatexDragLaw {
 
     /// C_d at the fraction t of the fall: the smoothstep between the two levels in ln C_d.
     fn cd_on_fall(&self, t: f64) -> f64 {
-        (self.cd_low.ln() + smoothstep(t) * (self.cd_high / self.cd_low).ln()).exp()
+        crate::fastmath::exp(self.cd_low.ln() + smoothstep(t) * (self.cd_high / self.cd_low).ln())
     }
 
     /// Whether Re²C_d(Re) increases strictly across the fall: its log–log slope is 2 + the fall's,
@@ -238,7 +238,7 @@ impl PreparedLatex {
     /// C_d at the fraction t of the fall ([`LatexDragLaw::cd_on_fall`]).
     #[inline]
     fn cd_on_fall(&self, t: f64) -> f64 {
-        (self.ln_cd_low + smoothstep(t) * self.ln_ratio).exp()
+        crate::fastmath::exp(self.ln_cd_low + smoothstep(t) * self.ln_ratio)
     }
 
     /// C_d at a Reynolds number ([`LatexDragLaw::cd`]).

@@ -86,10 +86,14 @@ impl GasProperties {
         self.gas_constant_j_per_kg_k / R_AIR
     }
 
-    /// Dynamic viscosity, Pa·s, by the power law μ_ref (T/T_ref)^ω (Bird 1994).
+    /// Dynamic viscosity, Pa·s, by the power law μ_ref (T/T_ref)^ω (Bird 1994; the power by
+    /// [`crate::fastmath::powf`], within 1e-15 of `f64::powf`).
     pub fn viscosity_pa_s(&self, temperature_k: f64) -> f64 {
         self.viscosity_ref_pa_s
-            * (temperature_k / self.viscosity_ref_temperature_k).powf(self.viscosity_exponent)
+            * crate::fastmath::powf(
+                temperature_k / self.viscosity_ref_temperature_k,
+                self.viscosity_exponent,
+            )
     }
 
     /// Thermal conductivity, W/(m·K), by the modified Eucken relation for a dilute gas,

@@ -9,6 +9,8 @@
 
 use std::f64::consts::PI;
 
+use crate::fastmath;
+
 /// Total solar irradiance at 1 AU, W/m² (G. Kopp and J. L. Lean, "A new, lower value of total
 /// solar irradiance", Geophys. Res. Lett. 38, L01706, 2011: 1360.8 ± 0.5; IAU 2015 Resolution B3
 /// nominal 1361).
@@ -121,18 +123,20 @@ impl SolarEphemeris {
 
     /// The Sun's position seen from a place at a time (this ephemeris should be the time's).
     pub fn position(&self, time_unix_s: f64, lat_deg: f64, lon_deg: f64) -> SunPosition {
-        let d2r = PI / 180.0;
         let sin_decl = self.sin_declination;
         let cos_decl = (1.0 - sin_decl * sin_decl).max(0.0).sqrt();
         // True solar time (minutes) and hour angle HA = TST/4 − 180° (cos is periodic, so TST
         // needs no second reduction).
         // Seconds into the UTC day with `floor` (not `rem_euclid`, whose fmod costs more than the
         // rest of this function); the same value for the finite times of a flight.
-        let seconds_of_day = time_unix_s - (time_unix_s / 86_400.0).floor() * 86_400.0;
+        // (`fastmath::floor`: the same value as `f64::floor`, without its library call.)
+        let seconds_of_day = time_unix_s - fastmath::floor(time_unix_s / 86_400.0) * 86_400.0;
         let minutes_of_day = seconds_of_day / 60.0;
         let true_solar_min = minutes_of_day + self.equation_of_time_min + 4.0 * lon_deg;
-        let cos_hour_angle = ((true_solar_min / 4.0 - 180.0) * d2r).cos();
-        let (s_lat, c_lat) = (lat_deg * d2r).sin_cos();
+        // Sine and cosine from a table and a short series (within 4e-16 of the library's, see
+        // `crate::fastmath`), as the integrator's cos φ.
+        let (_, cos_hour_angle) = fastmath::sin_cos_deg(true_solar_min / 4.0 - 180.0);
+        let (s_lat, c_lat) = fastmath::sin_cos_deg(lat_deg);
         let cos_zenith = (s_lat * sin_decl + c_lat * cos_decl * cos_hour_angle).clamp(-1.0, 1.0);
         SunPosition {
             sin_elevation: cos_zenith,
@@ -160,7 +164,8 @@ impl SunTable {
         if !time_unix_s.is_finite() {
             return sun_position(time_unix_s, lat_deg, lon_deg);
         }
-        let start = (time_unix_s / EPHEMERIS_NODE_SPACING_S).floor() * EPHEMERIS_NODE_SPACING_S;
+        let start =
+            fastmath::floor(time_unix_s / EPHEMERIS_NODE_SPACING_S) * EPHEMERIS_NODE_SPACING_S;
         let (t0, e0, e1) = match self.nodes {
             Some(n) if n.0 == start => n,
             Some((t0, _, e1)) if t0 + EPHEMERIS_NODE_SPACING_S == start => {

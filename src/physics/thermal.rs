@@ -119,7 +119,8 @@ pub fn default_ground_temperature_k(terrain_m: f64) -> f64 {
 pub fn air_thermal_conductivity_w_per_m_k(temperature_k: f64) -> f64 {
     // T^1.5 as T·√T and 10^(−12/T) as e^(−12 ln 10 / T): the same formula, cheaper.
     2.646_38e-3 * temperature_k * temperature_k.sqrt()
-        / (temperature_k + 245.4 * (-12.0 * std::f64::consts::LN_10 / temperature_k).exp())
+        / (temperature_k
+            + 245.4 * crate::fastmath::exp(-12.0 * std::f64::consts::LN_10 / temperature_k))
 }
 
 /// Dynamic viscosity of air, Pa·s: Sutherland's law as USSA 1976 eq 51 gives it,
@@ -135,7 +136,8 @@ pub fn sutherland_air_viscosity_pa_s(temperature_k: f64) -> f64 {
 pub fn direct_transmissivity(pressure_pa: f64, sin_elevation: f64) -> f64 {
     let s = 614.0 * sin_elevation.max(0.0);
     let air_mass = (pressure_pa / P0) * ((1229.0 + s * s).sqrt() - s);
-    0.5 * ((-0.65 * air_mass).exp() + (-0.095 * air_mass).exp())
+    // (`fastmath::exp`: libm's `exp` to an ulp, inlined.)
+    0.5 * (crate::fastmath::exp(-0.65 * air_mass) + crate::fastmath::exp(-0.095 * air_mass))
 }
 
 /// Infrared transmissivity of the air between the ground and the balloon (Farley 2005, as in
@@ -143,7 +145,7 @@ pub fn direct_transmissivity(pressure_pa: f64, sin_elevation: f64) -> f64 {
 /// level, 0.716 at the top of the atmosphere.
 pub fn ir_transmissivity(pressure_pa: f64) -> f64 {
     let x = pressure_pa / P0;
-    1.716 - 0.5 * ((-0.65 * x).exp() + (-0.095 * x).exp())
+    1.716 - 0.5 * (crate::fastmath::exp(-0.65 * x) + crate::fastmath::exp(-0.095 * x))
 }
 
 /// Infrared flux from the sky, W/m² (Farley 2005, as in EarthSHAB `get_sky_IR`):

@@ -314,7 +314,8 @@ impl Cube {
         let hi = lo + 1;
         let f = (alt_m - a[0]) / (b[0] - a[0]);
         let pressure_pa = if with_pressure {
-            (self.ln_p[lo] + f * (self.ln_p[hi] - self.ln_p[lo])).exp()
+            // (`fastmath::exp`: libm's `exp` to an ulp, inlined.)
+            crate::fastmath::exp(self.ln_p[lo] + f * (self.ln_p[hi] - self.ln_p[lo]))
         } else {
             f64::NAN
         };
