@@ -162,7 +162,15 @@ const INV_FACTORIAL: [f64; 23] = {
 /// φ₁, φ₂, φ₃ of z (φ₀ = eᶻ, φ_{k+1}(z) = (φ_k(z) − 1/k!)/z; φ_k(0) = 1/k!), for z ≤ 0: the
 /// Taylor series Σ zʲ/(j+k)! for |z| < 1 (where the recurrence would cancel), the recurrence
 /// otherwise (where it divides errors by |z| ≥ 1).
+#[cfg(test)]
 fn phi123(z: f64) -> (f64, f64, f64) {
+    phi123_from(z, crate::fastmath::exp(z))
+}
+
+/// [`phi123`] with `e` = eᶻ already known (the step needs eᶻ itself): for |z| ≥ 1,
+/// φ₁ = (eᶻ − 1)/z, where eᶻ − 1 ∈ [−1, −0.63] loses nothing to cancellation (within 2e-16 of
+/// `exp_m1`, which this saves).
+fn phi123_from(z: f64, e: f64) -> (f64, f64, f64) {
     if z.abs() < 1.0 {
         // Σ_{j=0}^{19} zʲ/(j+k)!: the first omitted term is below 1/20! ≈ 4e-19.
         // Horner from the highest term down.
@@ -174,10 +182,23 @@ fn phi123(z: f64) -> (f64, f64, f64) {
         }
         (p1, p2, p3)
     } else {
-        let p1 = z.exp_m1() / z;
+        let p1 = (e - 1.0) / z;
         let p2 = (p1 - 1.0) / z;
         let p3 = (p2 - 0.5) / z;
         (p1, p2, p3)
+    }
+}
+
+/// φ₁ alone ([`phi123_from`]'s first value, the same expressions).
+fn phi1_from(z: f64, e: f64) -> f64 {
+    if z.abs() < 1.0 {
+        let mut p1 = 0.0;
+        for j in (0..20).rev() {
+            p1 = p1 * z + INV_FACTORIAL[j + 1];
+        }
+        p1
+    } else {
+        (e - 1.0) / z
     }
 }
 
@@ -203,12 +224,13 @@ struct ExponentialWeights {
 impl ExponentialWeights {
     fn new(lambda_per_s: f64, h: f64) -> ExponentialWeights {
         let z = -lambda_per_s * h;
-        let (p1, p2, p3) = phi123(z);
-        let (half_p1, _, _) = phi123(0.5 * z);
+        let (decay, half_decay) = (crate::fastmath::exp(z), crate::fastmath::exp(0.5 * z));
+        let (p1, p2, p3) = phi123_from(z, decay);
+        let half_p1 = phi1_from(0.5 * z, half_decay);
         ExponentialWeights {
-            half_decay: crate::fastmath::exp(0.5 * z),
+            half_decay,
             half_gain: 0.5 * h * half_p1,
-            decay: crate::fastmath::exp(z),
+            decay,
             w1: h * (p1 - 3.0 * p2 + 4.0 * p3),
             w23: h * (p2 - 2.0 * p3),
             w4: h * (4.0 * p3 - p2),
@@ -608,6 +630,10 @@ mod tests {
         assert!((p1 - (1.0 + z / 2.0)).abs() < 1e-12);
         assert!((p2 - (0.5 + z / 6.0)).abs() < 1e-12);
         assert!((p3 - (1.0 / 6.0 + z / 24.0)).abs() < 1e-12);
+        // φ₁ alone is the triple's first value.
+        for z in [-0.2, -0.999, -1.0, -3.0, -8.0] {
+            assert_eq!(phi1_from(z, z.exp()), phi123_from(z, z.exp()).0);
+        }
         // No jump where the method changes.
         let (a, b) = (phi123(-1.0 + 1e-12), phi123(-1.0 - 1e-12));
         assert!(
