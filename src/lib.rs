@@ -11,6 +11,7 @@ pub mod atmosphere;
 pub mod commands;
 pub mod ensemble;
 pub mod error;
+pub mod fastmath;
 pub mod flight;
 pub mod forecast_end;
 pub mod geofence;
@@ -20,7 +21,6 @@ pub mod plan;
 pub mod regulation;
 pub mod report;
 pub mod stats;
-pub mod fastmath;
 pub mod weather;
 
 pub use error::{Error, Result};

@@ -133,7 +133,7 @@ impl SolarEphemeris {
         let seconds_of_day = time_unix_s - fastmath::floor(time_unix_s / 86_400.0) * 86_400.0;
         let minutes_of_day = seconds_of_day / 60.0;
         let true_solar_min = minutes_of_day + self.equation_of_time_min + 4.0 * lon_deg;
-        // Sine and cosine from a table and a short series (within 4e-16 of the library's, see
+        // Sine and cosine from a table and a short series (within 5e-16 of the library's, see
         // `crate::fastmath`), as the integrator's cos φ.
         let (_, cos_hour_angle) = fastmath::sin_cos_deg(true_solar_min / 4.0 - 180.0);
         let (s_lat, c_lat) = fastmath::sin_cos_deg(lat_deg);
