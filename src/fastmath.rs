@@ -76,7 +76,7 @@ pub fn cos_deg(lat_deg: f64) -> f64 {
 /// flipped for odd n. Non-finite angles and |x| ≥ 2⁵² go to `f64::sin_cos`.
 #[inline]
 pub fn sin_cos_deg(x_deg: f64) -> (f64, f64) {
-    if !(x_deg.abs() < 4.5e15) {
+    if x_deg.is_nan() || x_deg.abs() >= 4.5e15 {
         return x_deg.to_radians().sin_cos();
     }
     // n = x/180 rounded to the nearest integer (see [`ROUND_SHIFT`]).
@@ -105,7 +105,7 @@ pub fn sin_cos_deg(x_deg: f64) -> (f64, f64) {
 /// `f64::floor` beyond, and for NaN.
 #[inline]
 pub fn floor(x: f64) -> f64 {
-    if !(x.abs() < 4.5e15) {
+    if x.is_nan() || x.abs() >= 4.5e15 {
         return x.floor();
     }
     let t = x as i64 as f64;
@@ -125,6 +125,7 @@ const EXP_STEP_LO: f64 = -6.563_929_801_064_195e-13;
 /// 2^(j/64), j = 0..64, correctly rounded (computed with 50-digit decimal arithmetic; the test
 /// `exp_table_is_exp2` checks them against `f64::exp2`).
 #[rustfmt::skip]
+#[allow(clippy::approx_constant)] // entry 32 is √2, as it should be
 const EXP_TABLE: [f64; 64] = [
     1.0,
     1.0108892860517005,
@@ -195,7 +196,7 @@ const EXP_TABLE: [f64; 64] = [
 /// eˣ (the module doc's method); |x| ≥ 708 and NaN go to `f64::exp`.
 #[inline]
 pub fn exp(x: f64) -> f64 {
-    if !(x.abs() < 708.0) {
+    if x.is_nan() || x.abs() >= 708.0 {
         return x.exp();
     }
     // k = x·64/ln2 rounded to the nearest integer, as a float and as an integer.
@@ -342,7 +343,7 @@ mod tests {
         // (the library's own reduction of x·π/180 would carry the rounding of that product).
         for (x, k) in [
             (12_345.678, 34.0),
-            (-98_765.4321, -274.0),
+            (-98_765.432_1, -274.0),
             (1e7 + 0.25, 27_777.0),
         ] {
             assert_eq!(sin_cos_deg(x), sin_cos_deg(x - 360.0 * k), "{x}");
