@@ -11,6 +11,7 @@ pub mod atmosphere;
 pub mod commands;
 pub mod ensemble;
 pub mod error;
+pub mod fastmath;
 pub mod flight;
 pub mod forecast_end;
 pub mod geofence;
