@@ -42,6 +42,13 @@ fn main() -> habrisk::Result<()> {
         return Ok(());
     }
     noise_floor(&cases);
+    descent_noise_floor(&cases);
+    if std::env::var_os("EOSS_FLOORS_ONLY").is_some() {
+        return Ok(());
+    }
+    if std::env::var_os("EOSS_DESCENT_GROUPS").is_some() {
+        return descent_groups(&cases);
+    }
     if std::env::var_os("EOSS_DECOMPOSE_SHIPPED").is_some() {
         // Quick look (not held back): every flight with the shipped calibration.
         let cals = vec![Calibration::EOSS; 1];
@@ -130,6 +137,141 @@ fn noise_floor(cases: &[FlightCase]) {
             100.0 * all[all.len() / 2]
         );
     }
+}
+
+/// The data's own descent-time noise floor (docs/validation.md), the descent's counterpart of
+/// [`noise_floor`]: the real descent time (burst to the log's last altitude) regressed on what
+/// the records say of the descent, ln T = a + b ln(m / C_d A) + c ln(Δz), with m the payload
+/// mass, C_d A the parachute's table drag area and Δz the height fallen (a parachute's terminal
+/// speed goes as √(m g / (½ ρ C_d A)), so T ∝ (m / C_d A)^−½ times a function of the heights),
+/// each flight predicted from all the others (leave-one-out; the parachutes are not tied to a
+/// balloon size). What this free fit misses (a tangled or partly open canopy, the burst
+/// balloon's remnant on the line, gusts near the ground, where the log's last point is) is what
+/// any descent model driven by the recorded parachute and mass inherits.
+fn descent_noise_floor(cases: &[FlightCase]) {
+    let rows: Vec<(f64, f64, f64, &str)> = cases
+        .iter()
+        .filter(|c| c.burst_naturally())
+        .filter_map(|c| {
+            let m = &c.metrics;
+            let t = m.descent_time_s?;
+            let fall = m.burst.as_ref()?.alt_m - m.landing.alt_m;
+            let load = c.payload_mass_kg / c.parachute_drag_area_m2;
+            (t > 0.0 && fall > 1000.0 && load > 0.0)
+                .then(|| (t.ln(), load.ln(), fall.ln(), c.log.name.as_str()))
+        })
+        .collect();
+    if rows.len() < 6 {
+        println!("descent noise floor: {} flights, too few", rows.len());
+        return;
+    }
+    let mut errs = Vec::new();
+    for i in 0..rows.len() {
+        let train: Vec<_> = rows
+            .iter()
+            .enumerate()
+            .filter(|(j, _)| *j != i)
+            .map(|(_, r)| *r)
+            .collect();
+        let beta = ols3(&train);
+        let r = rows[i];
+        let pred = beta[0] + beta[1] * r.1 + beta[2] * r.2;
+        errs.push(((pred - r.0).exp() - 1.0).abs());
+    }
+    let all = ols3(&rows);
+    errs.sort_by(f64::total_cmp);
+    println!(
+        "descent noise floor: {} flights, ln T = {:.3} {:+.3} ln(m/CdA) {:+.3} ln(fall) on all; \
+         leave-one-out median abs error {:.1} %, 75 % {:.1} %",
+        rows.len(),
+        all[0],
+        all[1],
+        all[2],
+        100.0 * errs[errs.len() / 2],
+        100.0 * errs[(errs.len() * 3) / 4]
+    );
+}
+
+/// How much of the descent-time error a per-parachute correction would take out (a look, not
+/// held back as a whole): each flight flown with the shipped calibration; its ratio real /
+/// model descent time; then each flight's model time corrected by the median ratio of the other
+/// flights with the same parachute (maker and diameter; leave-one-out, groups of ≥ 3 others;
+/// the median, as a few flights' ratios are far out).
+fn descent_groups(cases: &[FlightCase]) -> habrisk::Result<()> {
+    let res = evaluate_all(cases, &Model::calibrated(Calibration::EOSS))?;
+    let key = |c: &FlightCase| {
+        format!(
+            "{} {:.0} ft",
+            c.log
+                .fill
+                .parachute_name
+                .clone()
+                .unwrap_or_default()
+                .to_lowercase(),
+            c.log.fill.parachute_diameter_m.map_or(0.0, |d| d / 0.3048)
+        )
+    };
+    let rows: Vec<(String, f64)> = cases
+        .iter()
+        .zip(&res)
+        .filter_map(|(c, r)| Some((key(c), r.observed_descent_s? / r.predicted_descent_s?)))
+        .collect();
+    let med = |mut v: Vec<f64>| {
+        v.sort_by(f64::total_cmp);
+        v[v.len() / 2]
+    };
+    let plain: Vec<f64> = rows.iter().map(|r| (r.1 - 1.0).abs()).collect();
+    let all_ratio = med(rows.iter().map(|r| r.1).collect());
+    let signed = med(rows.iter().map(|r| 1.0 / r.1 - 1.0).collect());
+    let global: Vec<f64> = rows
+        .iter()
+        .enumerate()
+        .map(|(i, r)| {
+            let others = rows
+                .iter()
+                .enumerate()
+                .filter(|(j, _)| *j != i)
+                .map(|(_, o)| o.1)
+                .collect();
+            (r.1 / med(others) - 1.0).abs()
+        })
+        .collect();
+    println!(
+        "descent time: median real/model {all_ratio:.3}, median signed error (model − real)/real \
+         {:+.1} %; one factor for all (median of the others, leave-one-out): median abs error {:.1} %",
+        100.0 * signed,
+        100.0 * med(global)
+    );
+    let mut corrected = Vec::new();
+    let mut groups: std::collections::BTreeMap<&str, Vec<f64>> = Default::default();
+    for r in &rows {
+        groups.entry(r.0.as_str()).or_default().push(r.1);
+    }
+    for (i, r) in rows.iter().enumerate() {
+        let others: Vec<f64> = rows
+            .iter()
+            .enumerate()
+            .filter(|(j, o)| *j != i && o.0 == r.0)
+            .map(|(_, o)| o.1)
+            .collect();
+        let f = if others.len() >= 3 { med(others) } else { 1.0 };
+        corrected.push((r.1 / f - 1.0).abs());
+    }
+    for (g, v) in &groups {
+        let mean = v.iter().sum::<f64>() / v.len() as f64;
+        println!(
+            "parachute {g}: {} flights, real/model descent time median {:.3}, mean {mean:.3}",
+            v.len(),
+            med(v.clone())
+        );
+    }
+    println!(
+        "descent time, shipped calibration on all flights: median abs error {:.1} %; corrected per \
+         parachute (leave-one-out): {:.1} %",
+        100.0 * med(plain),
+        100.0 * med(corrected)
+    );
+    Ok(())
 }
 
 /// Ordinary least squares of y on (1, x1, x2) by the normal equations (Cramer's rule).

@@ -27,7 +27,7 @@ fn the_parachute_table_lists_rocketman_12ft() {
 fn a_plan_names_its_parachute_and_gets_the_calibrated_defaults() {
     let plan = FlightPlan::parse(PLAN, "p.toml".as_ref()).unwrap();
     let shipped = Calibration::shipped();
-    // BC = f · C_d A / m = 1.177 × (1.0 × π × 2.33² / 4) / 2.6.
+    // BC = f · C_d A / m = 1.278 × (1.0 × π × 2.33² / 4) / 2.6.
     let expect = shipped.parachute_drag_factor * 4.263_8 / 2.6;
     match plan.descent {
         Some(DescentSpec::BallisticCoefficient { m2_per_kg }) => {

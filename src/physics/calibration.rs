@@ -55,7 +55,7 @@ impl Calibration {
         burst_weibull_scale: 1.010,
         burst_weibull_shape: 9.688,
         descent_density_exponent: 0.5389,
-        parachute_drag_factor: 1.177,
+        parachute_drag_factor: 1.278,
         source: String::new(),
     };
 

@@ -23,7 +23,11 @@
 //!    burst factor; a Weibull is fitted by maximum likelihood.
 //! 3. **descent**: each 1 km descent band below 25 km and at least 1 km above the last sample
 //!    gives ln v = ½ ln(2 g m / (ρ₀ C_d A)) − ½ ln f + k ln(ρ₀/ρ); ordinary least squares gives
-//!    the density exponent k and the parachute drag factor f.
+//!    the density exponent k and the parachute drag factor f. The bands leave out the last
+//!    kilometre, where a descent spends ≈ 10 % of its time, and weigh each kilometre alike
+//!    however long it took; so f is then scaled so that the training flights' median ratio of
+//!    real to modelled descent time (burst to the last sample, the law integrated on the
+//!    flight's own descent sounding) is one ([`descent_time_factor`]; T ∝ f^½ under the law).
 
 use crate::atmosphere::{G0, RHO0, air_viscosity_pa_s};
 use crate::error::{Error, Result};
@@ -581,6 +585,42 @@ pub fn fit_descent(cases: &[&FlightCase]) -> Option<(f64, f64)> {
     Some((k, (-2.0 * a).exp()))
 }
 
+/// The descent time the law v = √(2 g m / (ρ₀ f C_d A)) · (ρ₀/ρ)^k gives from the flight's real
+/// burst altitude down to its last sample, on its own descent sounding (midpoint rule in 50 m
+/// layers), s.
+pub fn descent_time_on_sounding(case: &FlightCase, k: f64, f: f64) -> Option<f64> {
+    let m = &case.metrics;
+    let (top, bottom) = (m.burst?.alt_m, m.landing.alt_m);
+    if top < bottom + 1_000.0 {
+        return None;
+    }
+    let v0 = (2.0 * G0 * case.payload_mass_kg / (RHO0 * f * case.parachute_drag_area_m2)).sqrt();
+    let n = ((top - bottom) / 50.0).ceil();
+    let dz = (top - bottom) / n;
+    let mut t = 0.0;
+    for i in 0..n as usize {
+        let z = bottom + (i as f64 + 0.5) * dz;
+        let rho = case
+            .sounding
+            .air(f64::INFINITY, 0.0, 0.0, z)
+            .ok()?
+            .density_kg_m3;
+        t += dz / (v0 * (RHO0 / rho).powf(k));
+    }
+    (t.is_finite() && t > 0.0).then_some(t)
+}
+
+/// Step 3, second part: the factor f' = f · r² with r the median over the flights of real /
+/// modelled descent time ([`descent_time_on_sounding`] with (k, f)), so that under (k, f') the
+/// median ratio is one (T ∝ f^½). `None` with fewer than 5 flights.
+pub fn descent_time_factor(cases: &[&FlightCase], k: f64, f: f64) -> Option<f64> {
+    let ratios: Vec<f64> = cases
+        .iter()
+        .filter_map(|c| Some(c.metrics.descent_time_s? / descent_time_on_sounding(c, k, f)?))
+        .collect();
+    (ratios.len() >= 5).then(|| f * median(ratios).powi(2))
+}
+
 /// Mean vertical speed of a path between its first up-crossings of z0 and z1 (z0 < z1), m/s.
 pub fn mean_rate_between(points: &[TrackPoint], z0: f64, z1: f64) -> Option<f64> {
     let cross = |z: f64| {
@@ -686,6 +726,7 @@ pub fn fit(cases: &[FlightCase], source: &str) -> Result<Calibration> {
             "too few descent bands to fit the descent",
         )
     })?;
+    let f = descent_time_factor(&used, k, f).unwrap_or(f);
     let mut cal = Calibration {
         drag,
         descent_density_exponent: k,
