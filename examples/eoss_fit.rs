@@ -106,19 +106,7 @@ fn noise_floor(cases: &[FlightCase]) {
             println!("noise floor {size:.0} g: {} flights, too few", rows.len());
             continue;
         }
-        let mut errs = Vec::new();
-        for i in 0..rows.len() {
-            let train: Vec<_> = rows
-                .iter()
-                .enumerate()
-                .filter(|(j, _)| *j != i)
-                .map(|(_, r)| *r)
-                .collect();
-            let beta = ols3(&train);
-            let r = rows[i];
-            let pred = beta[0] + beta[1] * r.1 + beta[2] * r.2;
-            errs.push(((pred - r.0).exp() - 1.0).abs());
-        }
+        let errs = leave_one_out_errors(&rows);
         let mut sorted = errs.clone();
         sorted.sort_by(f64::total_cmp);
         println!(
@@ -165,19 +153,7 @@ fn descent_noise_floor(cases: &[FlightCase]) {
         println!("descent noise floor: {} flights, too few", rows.len());
         return;
     }
-    let mut errs = Vec::new();
-    for i in 0..rows.len() {
-        let train: Vec<_> = rows
-            .iter()
-            .enumerate()
-            .filter(|(j, _)| *j != i)
-            .map(|(_, r)| *r)
-            .collect();
-        let beta = ols3(&train);
-        let r = rows[i];
-        let pred = beta[0] + beta[1] * r.1 + beta[2] * r.2;
-        errs.push(((pred - r.0).exp() - 1.0).abs());
-    }
+    let mut errs = leave_one_out_errors(&rows);
     let all = ols3(&rows);
     errs.sort_by(f64::total_cmp);
     println!(
@@ -272,6 +248,25 @@ fn descent_groups(cases: &[FlightCase]) -> habrisk::Result<()> {
         100.0 * med(corrected)
     );
     Ok(())
+}
+
+/// Leave-one-out absolute relative errors of [`ols3`] on rows (ln y, x1, x2, name): each row
+/// predicted from the others, |exp(predicted − ln y) − 1|.
+fn leave_one_out_errors(rows: &[(f64, f64, f64, &str)]) -> Vec<f64> {
+    (0..rows.len())
+        .map(|i| {
+            let train: Vec<_> = rows
+                .iter()
+                .enumerate()
+                .filter(|(j, _)| *j != i)
+                .map(|(_, r)| *r)
+                .collect();
+            let beta = ols3(&train);
+            let r = rows[i];
+            let pred = beta[0] + beta[1] * r.1 + beta[2] * r.2;
+            ((pred - r.0).exp() - 1.0).abs()
+        })
+        .collect()
 }
 
 /// Ordinary least squares of y on (1, x1, x2) by the normal equations (Cramer's rule).
