@@ -199,39 +199,35 @@ fn descent_groups(cases: &[FlightCase]) -> habrisk::Result<()> {
     let plain: Vec<f64> = rows.iter().map(|r| (r.1 - 1.0).abs()).collect();
     let all_ratio = med(rows.iter().map(|r| r.1).collect());
     let signed = med(rows.iter().map(|r| 1.0 / r.1 - 1.0).collect());
-    let global: Vec<f64> = rows
-        .iter()
-        .enumerate()
-        .map(|(i, r)| {
-            let others = rows
-                .iter()
-                .enumerate()
-                .filter(|(j, _)| *j != i)
-                .map(|(_, o)| o.1)
-                .collect();
-            (r.1 / med(others) - 1.0).abs()
-        })
-        .collect();
+    // Each flight's model time scaled by the median real/model ratio of the other flights (of
+    // its parachute only, with `same_parachute`; 1 when fewer than 3 others), leave-one-out:
+    // the absolute errors.
+    let leave_one_out = |same_parachute: bool| -> Vec<f64> {
+        rows.iter()
+            .enumerate()
+            .map(|(i, r)| {
+                let others: Vec<f64> = rows
+                    .iter()
+                    .enumerate()
+                    .filter(|(j, o)| *j != i && (!same_parachute || o.0 == r.0))
+                    .map(|(_, o)| o.1)
+                    .collect();
+                let f = if others.len() >= 3 { med(others) } else { 1.0 };
+                (r.1 / f - 1.0).abs()
+            })
+            .collect()
+    };
+    let global = leave_one_out(false);
     println!(
         "descent time: median real/model {all_ratio:.3}, median signed error (model − real)/real \
          {:+.1} %; one factor for all (median of the others, leave-one-out): median abs error {:.1} %",
         100.0 * signed,
         100.0 * med(global)
     );
-    let mut corrected = Vec::new();
+    let corrected = leave_one_out(true);
     let mut groups: std::collections::BTreeMap<&str, Vec<f64>> = Default::default();
     for r in &rows {
         groups.entry(r.0.as_str()).or_default().push(r.1);
-    }
-    for (i, r) in rows.iter().enumerate() {
-        let others: Vec<f64> = rows
-            .iter()
-            .enumerate()
-            .filter(|(j, o)| *j != i && o.0 == r.0)
-            .map(|(_, o)| o.1)
-            .collect();
-        let f = if others.len() >= 3 { med(others) } else { 1.0 };
-        corrected.push((r.1 / f - 1.0).abs());
     }
     for (g, v) in &groups {
         let mean = v.iter().sum::<f64>() / v.len() as f64;
