@@ -81,6 +81,53 @@ fn events_inside_a_step_carry_the_time_of_the_event() {
     }
 }
 
+/// The flight's result names the same burst point the track carries: the observed point at
+/// the burst instant (3 970 s by hand, as above), the last of the ascent, with the ascent's
+/// 5 m/s and its phase, and the track holds it once. (Was: the result's copy relabelled
+/// `Phase::Descent`, which nothing read — the second sample's `integrator.rs:623` survivor,
+/// "equivalent for the program"; the relabelling is gone and this pins the one burst point.)
+#[test]
+fn the_result_s_burst_is_the_track_s_burst_point() {
+    use habrisk::flight::integrator::{Phase, TrackPoint};
+    let weather = BuiltinWeather::new("midlatitude", 150.0).expect("built-in profile");
+    let setup = FlightSetup {
+        weather: &weather,
+        wind: &NoPerturbation,
+        launch_unix_s: 1.777e9,
+        time_step_s: 7.0,
+        max_duration_s: 20_000.0,
+    };
+    let start = FlightState {
+        t_s: 0.0,
+        lat_deg: 39.0,
+        lon_deg: -77.0,
+        alt_m: 150.0,
+        gas_temperature_k: 288.0,
+        film_temperature_k: 288.0,
+    };
+    let ascent = ConstantAscent {
+        ascent_rate_mps: 5.0,
+        burst_altitude_m: 20_000.0,
+    };
+    let mut track: Vec<TrackPoint> = Vec::new();
+    let r = fly(&setup, &ascent, &ConstantFall, start, &mut |p| {
+        track.push(*p)
+    })
+    .expect("covered");
+    let burst = r.burst.expect("burst");
+    let at_burst: Vec<&TrackPoint> = track
+        .iter()
+        .filter(|p| (p.state.t_s - 3970.0).abs() < 1e-6)
+        .collect();
+    assert_eq!(at_burst.len(), 1, "{at_burst:?}");
+    assert_eq!(*at_burst[0], burst);
+    assert_eq!(burst.phase, Phase::Ascent);
+    assert!((burst.vertical_speed_mps - 5.0).abs() < 1e-12);
+    let k = track.iter().position(|p| *p == burst).unwrap();
+    assert!(track[..k].iter().all(|p| p.phase == Phase::Ascent));
+    assert!(track[k + 1..].iter().all(|p| p.phase == Phase::Descent));
+}
+
 /// A model that does not integrate the gas and film temperatures (rates 0, the default
 /// `temperatures_k`) reports the state's: the launch values, 288 K gas and 280 K film, at every
 /// point of the track, in that order.

@@ -85,7 +85,9 @@ pub struct FlightSetup<'a> {
 pub struct FlightResult {
     pub status: FlightStatus,
     pub launch: TrackPoint,
-    /// The burst point (located inside its step); `None` if the flight ended before bursting.
+    /// The burst point (located inside its step) exactly as the track carries it: the ascent
+    /// stage's last point, `Phase::Ascent` (the descent starts from its state and is not
+    /// observed again there); `None` if the flight ended before bursting.
     pub burst: Option<TrackPoint>,
     /// The last point: the landing when `status` is `Landed`.
     pub end: TrackPoint,
@@ -596,10 +598,7 @@ pub fn fly(
     Some(FlightResult {
         status,
         launch,
-        burst: Some(TrackPoint {
-            phase: Phase::Descent,
-            ..burst
-        }),
+        burst: Some(burst),
         end,
     })
 }
