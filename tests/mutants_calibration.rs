@@ -25,3 +25,133 @@ fn a_plan_without_a_calibration_reports_the_eoss_provenance() {
     assert!(line.ends_with(&format!("; {}", c.source)), "{line}");
     assert_eq!(*c, Calibration::shipped());
 }
+
+mod synthetic {
+    use habrisk::flight::log::{FlightFill, FlightLog, LogSample};
+    use habrisk::plan::Gas;
+
+    pub const LAUNCH_ALT_M: f64 = 1_600.0;
+    pub const BURST_ALT_M: f64 = 20_000.0;
+    pub const ASCENT_MPS: f64 = 5.0;
+    pub const DESCENT_MPS: f64 = 10.0;
+
+    /// The east wind of the synthetic flight, m/s: 15 below 8 km, 5 above (north wind 3 m/s
+    /// everywhere).
+    pub fn east_wind(z: f64) -> f64 {
+        if z < 8_000.0 { 15.0 } else { 5.0 }
+    }
+
+    /// A log written by hand: up at 5 m/s from 1 600 m to 20 km, down at 10 m/s, a fix every
+    /// 10 s, drifting on `east_wind` and 3 m/s north (positions advanced by the wind at the
+    /// middle of each 10 s step, on the sphere of radius R + h), no pressure (the sounding uses
+    /// the standard atmosphere). `neck_lift_kg` is the fill's neck lift (payload 2.6 kg).
+    pub fn log(neck_lift_kg: f64) -> FlightLog {
+        let t0 = 1_777_730_400.0; // 2026-05-02T14:00:00Z
+        let (mut lat, mut lon) = (39.6_f64, -104.0_f64);
+        let top_s = (BURST_ALT_M - LAUNCH_ALT_M) / ASCENT_MPS;
+        let end_s = top_s + (BURST_ALT_M - LAUNCH_ALT_M) / DESCENT_MPS;
+        let alt = |t: f64| {
+            if t <= top_s {
+                LAUNCH_ALT_M + ASCENT_MPS * t
+            } else {
+                BURST_ALT_M - DESCENT_MPS * (t - top_s)
+            }
+        };
+        let mut samples = Vec::new();
+        let mut t = 0.0;
+        while t <= end_s + 1e-9 {
+            samples.push(LogSample {
+                time_unix_s: t0 + t,
+                lat_deg: lat,
+                lon_deg: lon,
+                alt_m: alt(t),
+                pressure_pa: None,
+                temperature_k: None,
+            });
+            let zm = alt(t + 5.0);
+            let r = 6_371_009.0 + zm;
+            lat += (3.0 * 10.0 / r).to_degrees();
+            lon += (east_wind(zm) * 10.0 / (r * lat.to_radians().cos())).to_degrees();
+            t += 10.0;
+        }
+        FlightLog {
+            source: "synthetic.csv".into(),
+            name: "synthetic".into(),
+            samples,
+            fill: FlightFill {
+                balloon_size_g: Some(1500.0),
+                balloon_mass_kg: Some(1.5),
+                neckload_kg: Some(2.6),
+                parachute_mass_kg: Some(0.2),
+                parachute_name: Some("Rocketman".into()),
+                parachute_diameter_m: Some(12.0 * 0.3048),
+                neck_lift_kg: Some(neck_lift_kg),
+                gas: Some(Gas::Hydrogen),
+                ..FlightFill::default()
+            },
+        }
+    }
+}
+
+/// With the real ascent, burst and descent timing a flight's own sounding carries it back to its
+/// real landing (the docs' "all real" row): the hand-written log drifts on a wind of 15 m/s east
+/// below 8 km and 5 m/s above and 3 m/s north, so its 1 840 s descent alone moves it
+/// 1 200 s · 5 + 640 s · 15 = 15.6 km east and 5.5 km north; recomposed on the sounding built
+/// from its own fixes, with its own timing, it must land where its last fix is, to the blur of
+/// the 250 m layers and 50 m cells (100 m allowed; 17 m when written). (Caught: the descent's
+/// wind read at `0.5·(z·z1)` instead of the cell's middle `0.5·(z + z1)`,
+/// physics/calibration/decompose.rs:218: far above the sounding's top, where it has no wind, so
+/// the recomposed descent does not drift and lands the whole 16.5 km short.)
+#[test]
+fn a_log_recomposed_from_its_own_parts_lands_where_it_landed() {
+    use habrisk::physics::calibration::decompose::{ORACLES, recomposed_landing_error_m};
+    use habrisk::physics::calibration::fit::{FlightCase, Model};
+    let case = FlightCase::from_log(synthetic::log(3.6)).unwrap();
+    let model = Model::calibrated(Calibration::EOSS);
+    let (_, pts) = case
+        .fly(&model, case.nominal_burst_diameter_m, 8.0 * 3600.0)
+        .unwrap();
+    let (label, all_real) = ORACLES[0];
+    assert!(label.starts_with("all real"), "{label}");
+    let e = recomposed_landing_error_m(&case, &pts, all_real).unwrap();
+    eprintln!("all-real recomposition: {e:.1} m");
+    assert!(
+        e < 100.0,
+        "all-real recomposition lands {e:.0} m from the log's landing"
+    );
+}
+
+/// The burst factor a case shows is read where the model flight, flown without bursting,
+/// reaches the logged burst altitude, but only within the log's own time to burst plus an hour
+/// (fit.rs, `burst_factor`): 3 680 + 3 600 = 7 280 s here. A fill with 0.06 kg of free lift
+/// (neck lift 2.66 kg on a 2.6 kg payload, 1.5 kg envelope, gas at the air's temperature:
+/// thermal model off) holds V = 4.16 kg / (ρ − ρ_H2) = 4.27 m³ at 1 600 m (USSA ρ = 1.0476,
+/// ρ_H2 = ρ · 2.016/28.964), r = 1.006 m, A = 3.18 m², and climbs at most at the CUSF speed
+/// w = √(2 g L / (C_d ρ A)) = 1.17 m/s with the shipped law's smallest C_d, 0.2587; at fixed
+/// C_d and lift w grows as ρ^(−1/6) (V ∝ 1/ρ, A ∝ ρ^(−2/3)), to ≤ 1.76 m/s at 20 km
+/// (ρ = 0.0889). So the 18.4 km to the logged burst take ≥ 18 400 / 1.76 = 10 440 s, more
+/// than the cap: no factor. The same log with the 3.6 kg neck lift reaches 20 km and gives a
+/// factor below 1 (a 1500 g balloon's nominal 9.44 m is not reached at 20 km). (Caught: the
+/// cap `burst − launch + 3 600 s` → `burst + launch + 3 600 s`, physics/calibration/fit.rs:549,
+/// which lets the slow flight climb on and report a factor.)
+#[test]
+fn a_model_that_cannot_reach_the_logged_burst_in_time_gives_no_burst_factor() {
+    use habrisk::physics::calibration::fit::{FlightCase, Model, burst_factor};
+    let model = Model::calibrated(Calibration::EOSS);
+    let case = |neck_lift_kg: f64| {
+        let mut c = FlightCase::from_log(synthetic::log(neck_lift_kg)).unwrap();
+        c.plan.thermal_enabled = false;
+        c
+    };
+    let slow = case(2.66);
+    let (_, pts) = slow.fly(&model, 99.0, 7_280.0).unwrap();
+    let top = pts.iter().map(|p| p.point.alt_m).fold(0.0, f64::max);
+    eprintln!("the slow fill's top within the cap: {top:.0} m (8 566 m when written)");
+    assert!(
+        top < 1_600.0 + 7_280.0 * 1.76,
+        "{top} m: above the hand bound"
+    );
+    assert_eq!(burst_factor(&slow, &model).unwrap(), None);
+    let f = burst_factor(&case(3.6), &model).unwrap().expect("a factor");
+    assert!(f > 0.5 && f < 1.0, "factor {f}");
+}
