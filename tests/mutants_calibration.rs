@@ -87,7 +87,6 @@ mod synthetic {
                 parachute_diameter_m: Some(12.0 * 0.3048),
                 neck_lift_kg: Some(neck_lift_kg),
                 gas: Some(Gas::Hydrogen),
-                ..FlightFill::default()
             },
         }
     }
