@@ -654,3 +654,53 @@ fn the_conner_ascent_rate_is_continuous_across_the_fit_bounds() {
     let (step, _) = sweep(DragModel::Morrison);
     assert!(step > 0.05, "Morrison's crisis jump {step}");
 }
+
+/// `[thermal] convection = "farley"` reaches the ascent: the balloon carries the forms, says so
+/// in its description, and the film's heat balance (so its temperature rate) changes while the
+/// default plan's does not; an unknown name is refused naming the key.
+#[test]
+fn a_plan_chooses_the_convection_forms() {
+    use habrisk::physics::thermal::ConvectionForms;
+    let text = |forms: &str| {
+        format!(
+            "[launch]\ntime = \"2024-06-21T17:00:00Z\"\nlatitude = 39.0\nlongitude = -76.9\n\
+             altitude = 0.0\n[balloon]\ntype = \"k1500\"\nneck_lift = 2.0\n[payload]\nmass = 1.0\n\
+             [parachute]\ndescent_rate = 5.0\n[thermal]\n{forms}\n"
+        )
+    };
+    let parse = |forms: &str| FlightPlan::parse(&text(forms), Path::new("test-plan.toml"));
+    let default = parse("").expect("plan");
+    let farley = parse("convection = \"farley\"").expect("plan");
+    assert_eq!(default.thermal_convection, ConvectionForms::RanzMarshall);
+    assert_eq!(
+        parse("convection = \"ranz-marshall\"")
+            .unwrap()
+            .thermal_convection,
+        ConvectionForms::RanzMarshall
+    );
+    assert_eq!(farley.thermal_convection, ConvectionForms::Farley);
+    let (bd, bf) = (
+        PhysicalBalloon::from_plan(&default, &air_at(0.0)).unwrap(),
+        PhysicalBalloon::from_plan(&farley, &air_at(0.0)).unwrap(),
+    );
+    assert!(bf.describe().contains("Farley 2005 convection forms"));
+    assert!(!bd.describe().contains("Farley"));
+    let at = conditions(unix("2024-06-21T17:00:00Z"), 12_000.0);
+    let t_air = at.air.temperature_k;
+    let s = state(12_000.0, t_air - 5.0, t_air + 10.0);
+    let (rd, rf) = (
+        bd.ascent(&bd.nominal_draw()).rates(&s, &at),
+        bf.ascent(&bf.nominal_draw()).rates(&s, &at),
+    );
+    assert_ne!(
+        rd.film_temperature_rate_k_per_s,
+        rf.film_temperature_rate_k_per_s
+    );
+    let err = parse("convection = \"churchill\"").unwrap_err().to_string();
+    assert!(
+        err.contains("test-plan.toml")
+            && err.contains("thermal.convection")
+            && err.contains("churchill"),
+        "{err}"
+    );
+}

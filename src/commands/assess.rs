@@ -3,6 +3,7 @@
 
 use super::*;
 use crate::assess;
+use crate::physics::thermal::ConvectionForms;
 use crate::report::stream::{MemberFiles, StreamedLandings};
 
 /// The options of `habrisk assess`, as recorded in the manifest for `verify`.
@@ -403,10 +404,12 @@ pub(super) fn assumptions(plan: &FlightPlan, s: &Summary) -> Vec<(String, String
         ),
         (
             "thermal model".to_string(),
-            if plan.thermal_enabled {
-                "on (paper eqs 4–13)"
-            } else {
-                "off (gas at ambient)"
+            match (plan.thermal_enabled, plan.thermal_convection) {
+                (false, _) => "off (gas at ambient)",
+                (true, ConvectionForms::RanzMarshall) => "on (paper eqs 4–13)",
+                (true, ConvectionForms::Farley) => {
+                    "on (paper eqs 4–13; Farley 2005 convection forms)"
+                }
             }
             .to_string(),
         ),

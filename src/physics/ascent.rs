@@ -43,7 +43,10 @@ impl super::balloon::PhysicalBalloon {
             draw.drag_scale,
             draw.burst_diameter_m,
             if self.thermal_enabled {
-                Some(super::thermal::LATEX_FILM)
+                Some(super::thermal::FilmProperties {
+                    convection: self.convection,
+                    ..super::thermal::LATEX_FILM
+                })
             } else {
                 None
             },

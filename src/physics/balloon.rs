@@ -19,6 +19,7 @@ use crate::weather::AirState;
 use super::balloons;
 use super::drag::{DragModel, TerminalSpeed, terminal_speed};
 use super::gas::GasProperties;
+use super::thermal::ConvectionForms;
 
 /// Size of the canopy.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -141,6 +142,8 @@ pub struct PhysicalBalloon {
     pub payload_mass_kg: f64,
     pub drag: DragModel,
     pub thermal_enabled: bool,
+    /// The film's convection correlations when the thermal model is on (`[thermal] convection`).
+    pub convection: ConvectionForms,
     /// Diameter at launch (gas at the launch air's temperature and pressure), m.
     pub launch_diameter_m: f64,
 }
@@ -174,6 +177,7 @@ impl PhysicalBalloon {
         )?;
         // The default `calibrated` drag is the plan's calibration's law.
         balloon.drag = DragModel::from_choice(section.drag, plan.calibration.drag);
+        balloon.convection = plan.thermal_convection;
         Ok(balloon)
     }
 
@@ -307,6 +311,7 @@ impl PhysicalBalloon {
             payload_mass_kg,
             drag: DragModel::from(section.drag),
             thermal_enabled,
+            convection: ConvectionForms::default(),
             launch_diameter_m,
         })
     }
@@ -359,10 +364,12 @@ impl PhysicalBalloon {
             self.launch_diameter_m,
             self.payload_mass_kg,
             self.drag.describe(),
-            if self.thermal_enabled {
-                "on (gas and film temperatures integrated)"
-            } else {
-                "off (gas at ambient temperature)"
+            match (self.thermal_enabled, self.convection) {
+                (false, _) => "off (gas at ambient temperature)",
+                (true, ConvectionForms::RanzMarshall) =>
+                    "on (gas and film temperatures integrated)",
+                (true, ConvectionForms::Farley) =>
+                    "on (gas and film temperatures integrated; Farley 2005 convection forms)",
             }
         )
     }

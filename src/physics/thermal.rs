@@ -52,6 +52,35 @@ pub struct FilmProperties {
     pub ir_reflectivity: f64,
     /// τ_IR of eq 9.
     pub ir_transmissivity: f64,
+    /// The Nusselt correlations of eqs 12 and 13 ([`ConvectionForms`]).
+    pub convection: ConvectionForms,
+}
+
+/// Which Nusselt correlations the film's convection (eqs 12 and 13) uses.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum ConvectionForms {
+    /// DESIGN.md's forms: outside the larger of natural Nu = 2 + 0.6 Ra^¼ and forced
+    /// Nu = 2 + 0.47 Re^½ Pr^⅓ (Ranz–Marshall), inside natural Nu = 2 + 0.6 Ra^¼. The default.
+    #[default]
+    RanzMarshall,
+    /// Farley 2005 (*BalloonAscent*, AIAA 2005-7412) as EarthSHAB implements it: outside natural
+    /// 2 + 0.6 Ra^¼ below Ra = 1.5e8 and 0.1 Ra^0.34 above, forced 2 + 0.47 Re^½ Pr^⅓ below
+    /// Re = 5e4 and (0.0262 Re^0.8 − 615) Pr^⅓ above, the larger of the two; inside
+    /// 2.5 (2 + 0.6 Ra^¼) below Ra = 1.35e8 and 0.325 Ra^0.333 above. The switches are not
+    /// continuous (the turbulent forced form is negative for 5e4 < Re < 2.9e5, where natural
+    /// convection alone is left), as in the source; offered to test the thermal model's
+    /// sensitivity (docs/validation.md, "Thermal constants").
+    Farley,
+}
+
+impl ConvectionForms {
+    /// The plan's name of the forms (`[thermal] convection`).
+    pub fn name(self) -> &'static str {
+        match self {
+            ConvectionForms::RanzMarshall => "ranz-marshall",
+            ConvectionForms::Farley => "farley",
+        }
+    }
 }
 
 /// The latex film habrisk uses (see [`FilmProperties`] for the sources).
@@ -63,6 +92,7 @@ pub const LATEX_FILM: FilmProperties = FilmProperties {
     ir_absorptivity: 0.8,
     ir_reflectivity: 0.1,
     ir_transmissivity: 0.1,
+    convection: ConvectionForms::RanzMarshall,
 };
 
 impl FilmProperties {
@@ -276,6 +306,57 @@ pub fn forced_nusselt(reynolds: f64, prandtl: f64) -> f64 {
     2.0 + 0.47 * reynolds.max(0.0).sqrt() * super::balloon::cube_root(prandtl)
 }
 
+/// The forced-convection Nusselt number of a form: [`forced_nusselt`], or Farley's turbulent
+/// (0.0262 Re^0.8 − 615) Pr^⅓ from Re = 5e4 ([`ConvectionForms::Farley`]).
+pub fn forced_nusselt_of(forms: ConvectionForms, reynolds: f64, prandtl: f64) -> f64 {
+    match forms {
+        ConvectionForms::Farley if reynolds >= FARLEY_TURBULENT_RE => {
+            (0.0262 * reynolds.powf(0.8) - 615.0) * super::balloon::cube_root(prandtl)
+        }
+        _ => forced_nusselt(reynolds, prandtl),
+    }
+}
+
+/// Farley 2005: Re from which the forced Nusselt number is the turbulent form.
+const FARLEY_TURBULENT_RE: f64 = 5e4;
+/// Farley 2005: Ra from which the outside natural Nusselt number is 0.1 Ra^0.34.
+const FARLEY_TURBULENT_RA_OUTSIDE: f64 = 1.5e8;
+/// Farley 2005: Ra from which the inside natural Nusselt number is 0.325 Ra^0.333.
+const FARLEY_TURBULENT_RA_INSIDE: f64 = 1.35e8;
+
+/// Which natural-convection Nusselt number a [`Convection`] uses.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum NaturalForm {
+    /// 2 + 0.6 Ra^¼ (both sides of the film, [`ConvectionForms::RanzMarshall`]).
+    Sphere,
+    /// Farley outside: 2 + 0.6 Ra^¼ below 1.5e8, 0.1 Ra^0.34 above.
+    FarleyOutside,
+    /// Farley inside: 2.5 (2 + 0.6 Ra^¼) below 1.35e8, 0.325 Ra^0.333 above.
+    FarleyInside,
+}
+
+impl NaturalForm {
+    /// Nu at Rayleigh number `ra` and d(Nu·ΔT)/dΔT: for Nu = a + b Ra^n with Ra = c|ΔT| the
+    /// derivative is a + (1 + n) b Ra^n.
+    fn nusselt_and_slope(self, ra: f64) -> (f64, f64) {
+        let quarter = ra.sqrt().sqrt();
+        match self {
+            NaturalForm::FarleyOutside if ra >= FARLEY_TURBULENT_RA_OUTSIDE => {
+                let nu = 0.1 * ra.powf(0.34);
+                (nu, 1.34 * nu)
+            }
+            NaturalForm::FarleyInside if ra >= FARLEY_TURBULENT_RA_INSIDE => {
+                let nu = 0.325 * ra.powf(0.333);
+                (nu, 1.333 * nu)
+            }
+            NaturalForm::FarleyInside => {
+                (2.5 * (2.0 + 0.6 * quarter), 2.5 * (2.0 + 0.75 * quarter))
+            }
+            _ => (2.0 + 0.6 * quarter, 2.0 + 0.75 * quarter),
+        }
+    }
+}
+
 /// g β D³ Pr / ν² with β = 1/T (ideal gas): the Rayleigh number per kelvin of temperature
 /// difference, Ra = this · |ΔT|, 1/K.
 fn rayleigh_per_kelvin(
@@ -299,13 +380,21 @@ struct Convection {
     rayleigh_per_k: f64,
     /// Forced-convection Nusselt number (0 for the gas: natural convection only).
     forced_nusselt: f64,
+    /// The natural-convection form.
+    natural: NaturalForm,
 }
 
 impl Convection {
     /// Outside (eq 12): the larger of natural and forced convection, properties of the air at
     /// its temperature, length scale the diameter.
     /// `mu` is the air's viscosity, [`sutherland_air_viscosity_pa_s`] at its temperature.
-    fn air(air: &AirState, mu: f64, radius_m: f64, airspeed_mps: f64) -> Convection {
+    fn air(
+        forms: ConvectionForms,
+        air: &AirState,
+        mu: f64,
+        radius_m: f64,
+        airspeed_mps: f64,
+    ) -> Convection {
         let t = air.temperature_k;
         let d = 2.0 * radius_m;
         let k = air_thermal_conductivity_w_per_m_k(t);
@@ -316,13 +405,18 @@ impl Convection {
             fluid_temperature_k: t,
             k_over_d: k / d,
             rayleigh_per_k: rayleigh_per_kelvin(t, d, mu / air.density_kg_m3, pr),
-            forced_nusselt: forced_nusselt(re, pr),
+            forced_nusselt: forced_nusselt_of(forms, re, pr),
+            natural: match forms {
+                ConvectionForms::RanzMarshall => NaturalForm::Sphere,
+                ConvectionForms::Farley => NaturalForm::FarleyOutside,
+            },
         }
     }
 
     /// Inside (eq 13): natural convection of the gas, properties of the gas at its temperature
     /// and the outside pressure.
     fn gas(
+        forms: ConvectionForms,
         gas: &GasProperties,
         pressure_pa: f64,
         gas_temperature_k: f64,
@@ -338,20 +432,23 @@ impl Convection {
             k_over_d: k / d,
             rayleigh_per_k: rayleigh_per_kelvin(t, d, nu, gas.prandtl()),
             forced_nusselt: 0.0,
+            natural: match forms {
+                ConvectionForms::RanzMarshall => NaturalForm::Sphere,
+                ConvectionForms::Farley => NaturalForm::FarleyInside,
+            },
         }
     }
 
     /// The Nusselt number at a film temperature and d(Nu·ΔT)/dΔT: the larger of the forced one
-    /// and the natural-convection Nusselt number of a sphere, Nu = 2 + 0.6 Ra^¼ (DESIGN.md; the
-    /// Ranz–Marshall form used by Farley 2005) with Ra = c|ΔT|, whose derivative is
-    /// 2 + 0.75 (c|ΔT|)^¼; in the forced regime Nu does not depend on ΔT.
+    /// and the natural-convection one ([`NaturalForm`]; by default that of a sphere,
+    /// Nu = 2 + 0.6 Ra^¼, DESIGN.md, the Ranz–Marshall form used by Farley 2005) with
+    /// Ra = c|ΔT|, whose derivative is 2 + 0.75 (c|ΔT|)^¼; in the forced regime Nu does not
+    /// depend on ΔT.
     fn nusselt_and_slope(&self, film_temperature_k: f64) -> (f64, f64) {
-        let quarter = (self.rayleigh_per_k * (film_temperature_k - self.fluid_temperature_k).abs())
-            .sqrt()
-            .sqrt();
-        let natural = 2.0 + 0.6 * quarter;
+        let ra = self.rayleigh_per_k * (film_temperature_k - self.fluid_temperature_k).abs();
+        let (natural, slope) = self.natural.nusselt_and_slope(ra);
         if natural >= self.forced_nusselt {
-            (natural, 2.0 + 0.75 * quarter)
+            (natural, slope)
         } else {
             (self.forced_nusselt, self.forced_nusselt)
         }
@@ -367,8 +464,14 @@ impl Convection {
 /// convection, properties of the air at its temperature, length scale the diameter.
 pub fn air_convection_coefficient(air: &AirState, state: &CanopyState) -> f64 {
     let mu = sutherland_air_viscosity_pa_s(air.temperature_k);
-    Convection::air(air, mu, state.radius_m, state.airspeed_mps)
-        .coefficient(state.film_temperature_k)
+    Convection::air(
+        ConvectionForms::RanzMarshall,
+        air,
+        mu,
+        state.radius_m,
+        state.airspeed_mps,
+    )
+    .coefficient(state.film_temperature_k)
 }
 
 /// Internal heat-transfer coefficient h_cg of eq 13, W/(m²·K): natural convection of the gas
@@ -378,8 +481,14 @@ pub fn gas_convection_coefficient(
     pressure_pa: f64,
     state: &CanopyState,
 ) -> f64 {
-    Convection::gas(gas, pressure_pa, state.gas_temperature_k, state.radius_m)
-        .coefficient(state.film_temperature_k)
+    Convection::gas(
+        ConvectionForms::RanzMarshall,
+        gas,
+        pressure_pa,
+        state.gas_temperature_k,
+        state.radius_m,
+    )
+    .coefficient(state.film_temperature_k)
 }
 
 /// The film's heat balance at one point with everything that does not depend on the film
@@ -444,8 +553,20 @@ impl FilmBalance {
             sky_ir_w: a_up * rad.sky_ir_w_m2 * ir_fraction,
             // eq 11: 4π r² σ α_IR [2 − α_IR(1 + r_eff)], times T_f⁴ in `flows`
             emission_w_per_k4: area * STEFAN_BOLTZMANN * film.ir_emission_factor(),
-            air: Convection::air(air, air_viscosity_pa_s, r, state.airspeed_mps),
-            gas: Convection::gas(gas, air.pressure_pa, state.gas_temperature_k, r),
+            air: Convection::air(
+                film.convection,
+                air,
+                air_viscosity_pa_s,
+                r,
+                state.airspeed_mps,
+            ),
+            gas: Convection::gas(
+                film.convection,
+                gas,
+                air.pressure_pa,
+                state.gas_temperature_k,
+                r,
+            ),
         }
     }
 
@@ -579,129 +700,4 @@ pub fn gas_temperature_rate_k_per_s(
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::physics::gas::HELIUM;
-
-    fn air_at(z: f64) -> AirState {
-        let s = standard_at(z);
-        AirState {
-            wind_east_mps: 0.0,
-            wind_north_mps: 0.0,
-            temperature_k: s.temperature_k,
-            pressure_pa: s.pressure_pa,
-            density_kg_m3: s.density_kg_m3,
-        }
-    }
-
-    #[test]
-    fn film_bands_sum_to_one() {
-        let f = LATEX_FILM;
-        assert!(
-            (f.solar_absorptivity + f.solar_reflectivity + f.solar_transmissivity - 1.0).abs()
-                < 1e-12
-        );
-        assert!((f.ir_absorptivity + f.ir_reflectivity + f.ir_transmissivity - 1.0).abs() < 1e-12);
-    }
-
-    /// α + τ + ρ = 1 makes the absorbed fraction of the inner emission α/(1 − ρ), so the net
-    /// emission factor equals the absorbed fraction of an isotropic field: a film in an
-    /// isothermal black enclosure neither heats nor cools (Kirchhoff).
-    #[test]
-    fn film_in_an_isothermal_black_enclosure_stays_in_balance() {
-        let f = LATEX_FILM;
-        assert!((f.ir_emission_factor() - f.ir_absorbed_fraction()).abs() < 1e-12);
-        let t: f64 = 250.0;
-        let black = STEFAN_BOLTZMANN * t.powi(4);
-        let rad = Radiation {
-            direct_solar_w_m2: 0.0,
-            reflected_solar_w_m2: 0.0,
-            ground_ir_w_m2: black,
-            sky_ir_w_m2: black,
-            earth_view_fraction: 0.3,
-        };
-        let mut air = air_at(10_000.0);
-        air.temperature_k = t;
-        let state = CanopyState {
-            radius_m: 2.0,
-            airspeed_mps: 5.0,
-            film_temperature_k: t,
-            gas_temperature_k: t,
-        };
-        let q = heat_flows(&f, &HELIUM, &air, &rad, &state);
-        assert!(q.net_to_film_w().abs() < 1e-9 * q.emitted_ir_w, "{q:?}");
-    }
-
-    #[test]
-    fn transmissivities_and_view_factor_limits() {
-        // Sun overhead at sea level: m = 1, τ = ½(e^−0.65 + e^−0.095) = 0.7158.
-        assert!((direct_transmissivity(P0, 1.0) - 0.715_8).abs() < 1e-4);
-        // Top of the atmosphere: τ = 1.
-        assert!((direct_transmissivity(0.0, 0.3) - 1.0).abs() < 1e-12);
-        assert!((ir_transmissivity(P0) - 1.0).abs() < 1e-3);
-        assert!((ir_transmissivity(0.0) - 0.716).abs() < 1e-12);
-        assert!((earth_view_fraction(0.0) - 0.5).abs() < 1e-12);
-        // 30 km: R/(R+z) = 0.995313, √(1 − k²) = 0.096712, fraction 0.451644.
-        assert!((earth_view_fraction(30_000.0) - 0.451_644).abs() < 1e-5);
-        assert!(sky_ir_w_m2(0.0) == 300.0 && sky_ir_w_m2(20_000.0) == 50.0);
-    }
-
-    #[test]
-    fn air_conductivity_matches_the_1976_table() {
-        // USSA 1976 table: k(288.15 K) = 2.5326e-2 W/(m K); k(216.65 K) = 1.9518e-2.
-        assert!((air_thermal_conductivity_w_per_m_k(288.15) - 2.5326e-2).abs() < 2e-5);
-        assert!((air_thermal_conductivity_w_per_m_k(216.65) - 1.9518e-2).abs() < 2e-5);
-    }
-
-    /// Hand calculation of the forced convection coefficient: sea level, r = 1 m, 5 m/s.
-    /// μ = 1.7894e-5, k = 0.025326, Pr = 1004.7·1.7894e-5/0.025326 = 0.70988,
-    /// Re = 1.225·5·2/1.7894e-5 = 684 587, Nu = 2 + 0.47·827.40·0.89237 = 349.02,
-    /// h = 349.02·0.025326/2 = 4.420 W/(m² K).
-    #[test]
-    fn forced_convection_hand_calculation() {
-        let air = air_at(0.0);
-        let s = CanopyState {
-            radius_m: 1.0,
-            airspeed_mps: 5.0,
-            film_temperature_k: 288.15,
-            gas_temperature_k: 288.15,
-        };
-        let h = air_convection_coefficient(&air, &s);
-        assert!((h - 4.420).abs() < 0.01, "{h}");
-    }
-
-    #[test]
-    fn rising_helium_at_ambient_cools_at_13_7_k_per_km() {
-        let air = air_at(0.0);
-        let rate = gas_temperature_rate_k_per_s(0.0, &HELIUM, 0.5, air.temperature_k, &air, 1.0);
-        // (2/5)·g/R_air = 0.4·9.80665/287.053 = 13.665 K/km.
-        assert!((rate * 1000.0 + 13.665).abs() < 0.01, "{rate}");
-    }
-
-    /// The algebraic solution satisfies eq 6 as the paper writes it: with X = dT_g/dt and
-    /// dV/dt = V (X/T_g − ṗ/p) from the ideal gas law, X = Q̇/(c_v m_g) + (1 − γ)(T_g/V) dV/dt.
-    #[test]
-    fn gas_rate_satisfies_eq_6_with_the_volume_rate() {
-        let air = air_at(15_000.0);
-        let (q, m, tg, w) = (35.0, 0.56, 230.0, 5.5);
-        for gas in [&HELIUM, &crate::physics::gas::HYDROGEN] {
-            let x = gas_temperature_rate_k_per_s(q, gas, m, tg, &air, w);
-            let v = m * gas.gas_constant_j_per_kg_k * tg / air.pressure_pa;
-            let p_dot = -air.density_kg_m3 * G0 * w;
-            let v_dot = v * (x / tg - p_dot / air.pressure_pa);
-            let eq6 = q / (gas.cv_j_per_kg_k * m) + (1.0 - gas.gamma) * tg / v * v_dot;
-            assert!((x - eq6).abs() < 1e-12, "{} {x} {eq6}", gas.name);
-        }
-    }
-
-    #[test]
-    fn fast_viscosity_is_the_1976_formula() {
-        for t in [150.0, 186.87, 216.65, 250.0, 288.15, 320.0] {
-            let a = sutherland_air_viscosity_pa_s(t);
-            let b = crate::atmosphere::air_viscosity_pa_s(t);
-            assert!((a - b).abs() < 1e-14 * b, "{t} {a} {b}");
-        }
-        // USSA 1976 table: μ(288.15 K) = 1.7894e-5 Pa s.
-        assert!((sutherland_air_viscosity_pa_s(288.15) - 1.7894e-5).abs() < 1e-9);
-    }
-}
+mod tests;

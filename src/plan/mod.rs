@@ -227,6 +227,9 @@ pub struct FlightPlan {
     pub suspension_separation_force_n: Option<f64>,
     pub descent: Option<DescentSpec>,
     pub thermal_enabled: bool,
+    /// `[thermal] convection`: the film's Nusselt correlations ("ranz-marshall", the default,
+    /// or "farley").
+    pub thermal_convection: crate::physics::thermal::ConvectionForms,
     pub weather: WeatherSpec,
     pub members: u64,
     pub seed: u64,
@@ -368,6 +371,7 @@ struct RawParachute {
 #[serde(deny_unknown_fields)]
 struct RawThermal {
     enabled: Option<bool>,
+    convection: Option<String>,
 }
 
 #[derive(Deserialize)]

@@ -6,6 +6,7 @@ use chrono::{DateTime, Utc};
 
 use crate::error::{Error, Result};
 use crate::physics::calibration::Calibration;
+use crate::physics::thermal::ConvectionForms;
 
 use super::balloon::{parse_balloon, parse_nwp_members, parse_packages};
 use super::*;
@@ -362,6 +363,16 @@ impl FlightPlan {
         };
 
         let thermal_enabled = raw.thermal.enabled.unwrap_or(true);
+        let thermal_convection = match raw.thermal.convection.as_deref() {
+            None | Some("ranz-marshall") => ConvectionForms::RanzMarshall,
+            Some("farley") => ConvectionForms::Farley,
+            Some(other) => {
+                return Err(v.err(
+                    "thermal.convection",
+                    format!("unknown convection forms `{other}`: use \"ranz-marshall\" (the default) or \"farley\""),
+                ));
+            }
+        };
         if profile == Profile::Physical && thermal_enabled && time_step_s > MAX_THERMAL_TIME_STEP_S
         {
             return Err(v.err(
@@ -405,6 +416,7 @@ impl FlightPlan {
             suspension_separation_force_n,
             descent,
             thermal_enabled,
+            thermal_convection,
             weather,
             members,
             seed,
