@@ -10,9 +10,10 @@ use habrisk::flight::log::eoss;
 use habrisk::physics::calibration::Calibration;
 use habrisk::physics::calibration::decompose::{ORACLES, recomposed_landing_error_m};
 use habrisk::physics::calibration::fit::{
-    CaseResult, FlightCase, Model, Summary, WindSwitch, burst_factors_with_film, cross_validate,
-    evaluate_all, evaluate_case, fit,
+    CaseResult, FlightCase, Model, Summary, WindSwitch, burst_factor, burst_factors_with_film,
+    cross_validate, evaluate_all, evaluate_case, fit, fit_weibull,
 };
+use habrisk::physics::thermal::ConvectionForms;
 
 fn main() -> habrisk::Result<()> {
     let dir = std::env::args()
@@ -32,6 +33,30 @@ fn main() -> habrisk::Result<()> {
         }
     }
     eprintln!("{} flights read", cases.len());
+    // Sensitivity (docs/validation.md, "Thermal constants"): EOSS_CONVECTION=farley flies every
+    // flight, and so fits and evaluates, with Farley 2005's convection forms.
+    if std::env::var("EOSS_CONVECTION").as_deref() == Ok("farley") {
+        for c in &mut cases {
+            c.plan.thermal_convection = ConvectionForms::Farley;
+        }
+        let all = fit(
+            &cases,
+            "EOSS-291…369 (all usable flights), Farley convection",
+        )?;
+        println!("full fit, Farley convection: {}", all.describe());
+        let (held, _) = cross_validate(&cases, 5)?;
+        println!(
+            "Farley convection, 5-fold held back: {:?}",
+            Summary::of(&held)
+        );
+        return Ok(());
+    }
+    if std::env::var_os("EOSS_PER_SIZE_BURST").is_some() {
+        return per_size_burst(&cases);
+    }
+    if std::env::var_os("EOSS_PER_SIZE_FIT").is_some() {
+        return per_size_fit(&cases);
+    }
     if let Ok(name) = std::env::var("EOSS_DEBUG") {
         for c in cases.iter().filter(|c| c.log.name == name) {
             debug_one(
@@ -79,6 +104,131 @@ fn main() -> habrisk::Result<()> {
     for (b, a) in before.iter().zip(&held) {
         row(b, a);
     }
+    Ok(())
+}
+
+/// Per-size burst distributions, held back (docs/validation.md, "Burst, per size"): in each of
+/// the 5 folds of `cross_validate`, the burst factors of the training flights under the fold's
+/// calibration are fitted by a Weibull per balloon size (sizes with ≥ 10 training flights; the
+/// others keep the pooled one), and each held-back flight is evaluated with its size's
+/// distribution; compared with the pooled distribution's held-back figures.
+fn per_size_burst(cases: &[FlightCase]) -> habrisk::Result<()> {
+    const K: usize = 5;
+    let (held, cals) = cross_validate(cases, K)?;
+    let usable: Vec<&FlightCase> = cases.iter().filter(|c| c.burst_naturally()).collect();
+    let mut per_size: Vec<Option<CaseResult>> = vec![None; usable.len()];
+    for (fold, cal) in cals.iter().enumerate() {
+        let model = Model::calibrated(cal.clone());
+        let mut by_size: std::collections::BTreeMap<i64, Vec<f64>> = Default::default();
+        for (_, c) in usable.iter().enumerate().filter(|(i, _)| i % K != fold) {
+            if let (Some(x), Some(size)) = (burst_factor(c, &model)?, c.log.fill.balloon_size_g) {
+                by_size.entry(size.round() as i64).or_default().push(x);
+            }
+        }
+        for (i, c) in usable.iter().enumerate().filter(|(i, _)| i % K == fold) {
+            let size = c.log.fill.balloon_size_g.map(|s| s.round() as i64);
+            let own = size
+                .and_then(|s| by_size.get(&s))
+                .filter(|x| x.len() >= 10)
+                .and_then(|x| fit_weibull(x));
+            per_size[i] = Some(match own {
+                Some((scale, shape)) => evaluate_case(
+                    c,
+                    &Model::calibrated(Calibration {
+                        burst_weibull_scale: scale,
+                        burst_weibull_shape: shape,
+                        ..cal.clone()
+                    }),
+                )?,
+                None => held[i].clone(),
+            });
+        }
+        let fits: Vec<String> = by_size
+            .iter()
+            .map(|(s, x)| match fit_weibull(x) {
+                Some((scale, shape)) if x.len() >= 10 => {
+                    format!(
+                        "{s} g: {} flights, scale {scale:.3}, shape {shape:.2}",
+                        x.len()
+                    )
+                }
+                _ => format!("{s} g: {} flights, pooled", x.len()),
+            })
+            .collect();
+        println!(
+            "fold {fold}: pooled scale {:.3}, shape {:.2}; {}",
+            cal.burst_weibull_scale,
+            cal.burst_weibull_shape,
+            fits.join("; ")
+        );
+    }
+    let per_size: Vec<CaseResult> = per_size.into_iter().flatten().collect();
+    println!("pooled burst, 5-fold held back:   {:?}", Summary::of(&held));
+    println!(
+        "per-size burst, 5-fold held back: {:?}",
+        Summary::of(&per_size)
+    );
+    for size in [1500.0, 2000.0, 3000.0] {
+        let pick = |v: &[CaseResult]| -> Vec<CaseResult> {
+            v.iter()
+                .filter(|r| r.balloon_size_g == size)
+                .cloned()
+                .collect()
+        };
+        println!(
+            "{size:.0} g: pooled {:?}\n        per size {:?}",
+            Summary::of(&pick(&held)),
+            Summary::of(&pick(&per_size))
+        );
+    }
+    Ok(())
+}
+
+/// A whole calibration per balloon size, held back: the 5-fold cross-validation run on the
+/// flights of one size at a time (1500 g and 3000 g; the three 2000 g flights keep the pooled
+/// fit's held-back results), against the pooled fit's.
+fn per_size_fit(cases: &[FlightCase]) -> habrisk::Result<()> {
+    let (pooled, _) = cross_validate(cases, 5)?;
+    let mut combined: Vec<CaseResult> = pooled
+        .iter()
+        .filter(|r| r.balloon_size_g != 1500.0 && r.balloon_size_g != 3000.0)
+        .cloned()
+        .collect();
+    for size in [1500.0, 3000.0] {
+        let own: Vec<FlightCase> = cases
+            .iter()
+            .filter(|c| c.log.fill.balloon_size_g == Some(size))
+            .cloned()
+            .collect();
+        let all = fit(&own, &format!("{size:.0} g flights"))?;
+        println!("{size:.0} g fit: {}", all.describe());
+        let (held, cals) = cross_validate(&own, 5)?;
+        for c in &cals {
+            println!("  fold: {}", c.describe());
+        }
+        let pick: Vec<CaseResult> = pooled
+            .iter()
+            .filter(|r| r.balloon_size_g == size)
+            .cloned()
+            .collect();
+        println!(
+            "{size:.0} g, pooled fit held back:   {:?}",
+            Summary::of(&pick)
+        );
+        println!(
+            "{size:.0} g, own-size fit held back: {:?}",
+            Summary::of(&held)
+        );
+        combined.extend(held);
+    }
+    println!(
+        "pooled fit, 5-fold held back:        {:?}",
+        Summary::of(&pooled)
+    );
+    println!(
+        "per-size fits, 5-fold held back:     {:?}",
+        Summary::of(&combined)
+    );
     Ok(())
 }
 
