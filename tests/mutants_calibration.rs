@@ -26,70 +26,16 @@ fn a_plan_without_a_calibration_reports_the_eoss_provenance() {
     assert_eq!(*c, Calibration::shipped());
 }
 
-mod synthetic {
-    use habrisk::flight::log::{FlightFill, FlightLog, LogSample};
-    use habrisk::plan::Gas;
+#[path = "support/hand_log.rs"]
+mod hand_log;
 
-    pub const LAUNCH_ALT_M: f64 = 1_600.0;
-    pub const BURST_ALT_M: f64 = 20_000.0;
-    pub const ASCENT_MPS: f64 = 5.0;
-    pub const DESCENT_MPS: f64 = 10.0;
+/// The wind of the tests' hand-written flight, m/s: 15 east below 8 km, 5 above, 3 north.
+fn layered_wind(z: f64) -> (f64, f64) {
+    (if z < 8_000.0 { 15.0 } else { 5.0 }, 3.0)
+}
 
-    /// The east wind of the synthetic flight, m/s: 15 below 8 km, 5 above (north wind 3 m/s
-    /// everywhere).
-    pub fn east_wind(z: f64) -> f64 {
-        if z < 8_000.0 { 15.0 } else { 5.0 }
-    }
-
-    /// A log written by hand: up at 5 m/s from 1 600 m to 20 km, down at 10 m/s, a fix every
-    /// 10 s, drifting on `east_wind` and 3 m/s north (positions advanced by the wind at the
-    /// middle of each 10 s step, on the sphere of radius R + h), no pressure (the sounding uses
-    /// the standard atmosphere). `neck_lift_kg` is the fill's neck lift (payload 2.6 kg).
-    pub fn log(neck_lift_kg: f64) -> FlightLog {
-        let t0 = 1_777_730_400.0; // 2026-05-02T14:00:00Z
-        let (mut lat, mut lon) = (39.6_f64, -104.0_f64);
-        let top_s = (BURST_ALT_M - LAUNCH_ALT_M) / ASCENT_MPS;
-        let end_s = top_s + (BURST_ALT_M - LAUNCH_ALT_M) / DESCENT_MPS;
-        let alt = |t: f64| {
-            if t <= top_s {
-                LAUNCH_ALT_M + ASCENT_MPS * t
-            } else {
-                BURST_ALT_M - DESCENT_MPS * (t - top_s)
-            }
-        };
-        let mut samples = Vec::new();
-        let mut t = 0.0;
-        while t <= end_s + 1e-9 {
-            samples.push(LogSample {
-                time_unix_s: t0 + t,
-                lat_deg: lat,
-                lon_deg: lon,
-                alt_m: alt(t),
-                pressure_pa: None,
-                temperature_k: None,
-            });
-            let zm = alt(t + 5.0);
-            let r = 6_371_009.0 + zm;
-            lat += (3.0 * 10.0 / r).to_degrees();
-            lon += (east_wind(zm) * 10.0 / (r * lat.to_radians().cos())).to_degrees();
-            t += 10.0;
-        }
-        FlightLog {
-            source: "synthetic.csv".into(),
-            name: "synthetic".into(),
-            samples,
-            fill: FlightFill {
-                balloon_size_g: Some(1500.0),
-                balloon_mass_kg: Some(1.5),
-                neckload_kg: Some(2.6),
-                parachute_mass_kg: Some(0.2),
-                parachute_name: Some("Rocketman".into()),
-                parachute_diameter_m: Some(12.0 * 0.3048),
-                neck_lift_kg: Some(neck_lift_kg),
-                gas: Some(Gas::Hydrogen),
-            },
-        }
-    }
+fn synthetic_log(neck_lift_kg: f64) -> habrisk::flight::log::FlightLog {
+    hand_log::log(neck_lift_kg, layered_wind, layered_wind)
 }
 
 /// With the real ascent, burst and descent timing a flight's own sounding carries it back to its
@@ -105,7 +51,7 @@ mod synthetic {
 fn a_log_recomposed_from_its_own_parts_lands_where_it_landed() {
     use habrisk::physics::calibration::decompose::{ORACLES, recomposed_landing_error_m};
     use habrisk::physics::calibration::fit::{FlightCase, Model};
-    let case = FlightCase::from_log(synthetic::log(3.6)).unwrap();
+    let case = FlightCase::from_log(synthetic_log(3.6)).unwrap();
     let model = Model::calibrated(Calibration::EOSS);
     let (_, pts) = case
         .fly(&model, case.nominal_burst_diameter_m, 8.0 * 3600.0)
@@ -138,7 +84,7 @@ fn a_model_that_cannot_reach_the_logged_burst_in_time_gives_no_burst_factor() {
     use habrisk::physics::calibration::fit::{FlightCase, Model, burst_factor};
     let model = Model::calibrated(Calibration::EOSS);
     let case = |neck_lift_kg: f64| {
-        let mut c = FlightCase::from_log(synthetic::log(neck_lift_kg)).unwrap();
+        let mut c = FlightCase::from_log(synthetic_log(neck_lift_kg)).unwrap();
         c.plan.thermal_enabled = false;
         c
     };

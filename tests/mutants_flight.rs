@@ -272,3 +272,120 @@ fn the_eoss_flight_list_names_each_flight_once_in_order() {
         ["EOSS-300", "EOSS-301", "EOSS-299"]
     );
 }
+
+#[path = "support/hand_log.rs"]
+mod hand_log;
+
+/// A flight's own winds are its ascent's until the real burst and its descent's after it: a
+/// hand-written log drifting 10 m/s east on the way up and 10 m/s north on the way down gives,
+/// at 10 km, east ≈ 10 and north ≈ 0 during the ascent, east ≈ 0 and north ≈ 10 after the burst
+/// (to the 250 m layers' averaging; 0.5 m/s allowed). (Caught: `log/sounding.rs:108` the switch
+/// guard `t >= switch_unix_s` → `false`, which flew the whole flight on the ascent's winds.)
+#[test]
+fn a_flight_s_own_winds_switch_to_the_descent_s_at_the_real_burst() {
+    use habrisk::flight::log::sounding::FlightWinds;
+    use habrisk::weather::Weather;
+    let log = hand_log::log(3.6, |_| (10.0, 0.0), |_| (0.0, 10.0));
+    let winds = FlightWinds::from_log(&log).unwrap();
+    let burst = hand_log::LAUNCH_UNIX_S + hand_log::TO_BURST_S;
+    assert!(
+        (winds.switch_unix_s - burst).abs() < 10.0,
+        "{}",
+        winds.switch_unix_s
+    );
+    for (t, east, north) in [(burst - 1_000.0, 10.0, 0.0), (burst + 500.0, 0.0, 10.0)] {
+        let a = winds.air(t, 39.6, -104.0, 10_000.0).unwrap();
+        assert!(
+            (a.wind_east_mps - east).abs() < 0.5 && (a.wind_north_mps - north).abs() < 0.5,
+            "at {} s from the burst: ({}, {}) m/s",
+            t - burst,
+            a.wind_east_mps,
+            a.wind_north_mps
+        );
+    }
+}
+
+/// A simulated path cut at the log's last altitude ends exactly there: up at 5 m/s from 150 m
+/// to 20 km, down at 10 m/s (as above), cut at 1 234.5 m, reached by hand at
+/// 3 970 + (20 000 − 1 234.5)/10 = 5 846.55 s, between the descent's 7 s steps (from the burst at
+/// 3 970 s) at 5 846 s and 5 853 s; the
+/// cut point lies between those two points. (Caught: `log/analysis.rs:177` the cut point's
+/// interpolation `x + f·(y − x)` → `x − f·(y − x)`, which extrapolated above the step's start.)
+#[test]
+fn a_path_cut_at_an_altitude_ends_at_that_altitude_and_instant() {
+    use habrisk::flight::integrator::TrackPoint;
+    use habrisk::flight::log::analysis::metrics_of_path;
+    let weather = BuiltinWeather::new("midlatitude", 150.0).expect("built-in profile");
+    let launch_unix_s = 1.777e9;
+    let setup = FlightSetup {
+        weather: &weather,
+        wind: &NoPerturbation,
+        launch_unix_s,
+        time_step_s: 7.0,
+        max_duration_s: 20_000.0,
+    };
+    let start = FlightState {
+        t_s: 0.0,
+        lat_deg: 39.0,
+        lon_deg: -77.0,
+        alt_m: 150.0,
+        gas_temperature_k: 288.0,
+        film_temperature_k: 288.0,
+    };
+    let ascent = ConstantAscent {
+        ascent_rate_mps: 5.0,
+        burst_altitude_m: 20_000.0,
+    };
+    let mut track: Vec<TrackPoint> = Vec::new();
+    fly(&setup, &ascent, &ConstantFall, start, &mut |p| {
+        track.push(*p)
+    })
+    .expect("covered");
+    let m = metrics_of_path(&track, Some(1_234.5)).expect("metrics");
+    let end = m.landing;
+    assert!((end.alt_m - 1_234.5).abs() < 1e-6, "{} m", end.alt_m);
+    assert!(
+        (end.time_unix_s - launch_unix_s - 5_846.55).abs() < 1e-6,
+        "{} s",
+        end.time_unix_s - launch_unix_s
+    );
+    let at = |t: f64| {
+        track
+            .iter()
+            .find(|p| (p.state.t_s - t).abs() < 1e-6)
+            .unwrap()
+            .point
+    };
+    let (a, b) = (at(5_846.0), at(5_853.0));
+    let between = |x: f64, lo: f64, hi: f64| x >= lo.min(hi) && x <= lo.max(hi);
+    assert!(between(end.lat_deg, a.lat_deg, b.lat_deg));
+    assert!(between(end.lon_deg, a.lon_deg, b.lon_deg));
+}
+
+/// A hindcast flies from the log's launch instant to the fraction of a second: the hand log's
+/// fixes shifted by 0.25 s put its launch at a quarter second past, and the plan flown must
+/// start then. (Caught: `hindcast/mod.rs:240` the launch's nanoseconds `(t − ⌊t⌋)·1e9` →
+/// `(t − ⌊t⌋)/1e9`, which started the flight 0.25 s early.)
+#[test]
+fn a_hindcast_starts_at_the_log_s_launch_to_the_fraction_of_a_second() {
+    use habrisk::flight::hindcast::launch_for;
+    use habrisk::flight::log::analysis::metrics;
+    use habrisk::plan::FlightPlan;
+    let mut log = hand_log::log(3.6, |_| (5.0, 0.0), |_| (5.0, 0.0));
+    for s in &mut log.samples {
+        s.time_unix_s += 0.25;
+    }
+    let real = metrics(&log).unwrap();
+    assert_eq!(real.launch.time_unix_s.fract(), 0.25);
+    let plan = FlightPlan::parse(
+        "[launch]\ntime = \"2026-05-02T12:00:00Z\"\nlatitude = 40.0\nlongitude = -105.0\n\
+         [balloon]\ntype = \"k1500\"\ngas = \"hydrogen\"\nneck_lift = 3.6\n[payload]\nmass = 2.6\n\
+         [parachute]\ntype = \"rocketman-12ft\"\n",
+        "p.toml".as_ref(),
+    )
+    .unwrap();
+    let (flown, used) = launch_for(&plan, &real, false).unwrap();
+    assert_eq!(flown.launch.time_unix_s(), real.launch.time_unix_s);
+    assert!(used.time.contains(":00.25"), "{}", used.time);
+    assert_eq!(used.source, "log");
+}
