@@ -100,3 +100,56 @@ fn a_model_that_cannot_reach_the_logged_burst_in_time_gives_no_burst_factor() {
     let f = burst_factor(&case(3.6), &model).unwrap().expect("a factor");
     assert!(f > 0.5 && f < 1.0, "factor {f}");
 }
+
+/// The nominal flight flies the burst distribution's median factor: for Weibull(λ, k) the median
+/// is λ (ln 2)^(1/k), by hand 1.010 · 0.693147^(1/9.688) = 0.97250 for the shipped fit, and
+/// 1.2 · √(ln 2) = 1.2 · 0.832555 = 0.99907 for Weibull(1.2, 2); with no spread (shape 0) the nominal diameter
+/// itself, 1. (Caught: `physics/calibration.rs:77` `nominal_burst_factor` → 1.0.)
+#[test]
+fn the_nominal_burst_factor_is_the_weibull_median() {
+    let shipped = Calibration::EOSS;
+    assert!((shipped.nominal_burst_factor() - 0.97250).abs() < 5e-6);
+    let c = Calibration {
+        burst_weibull_scale: 1.2,
+        burst_weibull_shape: 2.0,
+        ..Calibration::EOSS
+    };
+    assert!((c.nominal_burst_factor() - 0.99907).abs() < 5e-6);
+    let none = Calibration {
+        burst_weibull_shape: 0.0,
+        ..Calibration::EOSS
+    };
+    assert_eq!(none.nominal_burst_factor(), 1.0);
+}
+
+/// A case is evaluated on the flight at the distribution's median diameter: the hand log's
+/// 1500 g balloon (Kaymont's nominal 9.44 m) under the shipped fit flies to burst at
+/// 9.44 m · 0.97250 = 9.1804 m (the median above), so `evaluate_case`'s predicted burst is
+/// that flight's, to the rounding of the hand median (5e-6 of the diameter: centimetres of
+/// altitude); the 5 % and 95 % flights bracket it. (Caught: `calibration/fit.rs:397` the
+/// nominal diameter `nominal · median` → `nominal / median`, a 1.028 × nominal balloon that
+/// bursts ≈ 1.2 km higher.)
+#[test]
+fn a_case_is_evaluated_at_the_median_burst_diameter() {
+    use habrisk::flight::log::analysis::metrics_of_path;
+    use habrisk::physics::calibration::fit::{FlightCase, Model, evaluate_case};
+    let case = FlightCase::from_log(synthetic_log(3.6)).unwrap();
+    assert_eq!(case.nominal_burst_diameter_m, 9.44);
+    let model = Model::calibrated(Calibration::EOSS);
+    let r = evaluate_case(&case, &model).unwrap();
+    let (_, pts) = case.fly(&model, 9.44 * 0.97250, 8.0 * 3600.0).unwrap();
+    let expected = metrics_of_path(&pts, Some(case.metrics.landing.alt_m))
+        .and_then(|m| m.burst)
+        .unwrap()
+        .alt_m;
+    let predicted = r.predicted_burst_m.unwrap();
+    assert!(
+        (predicted - expected).abs() < 0.5,
+        "{predicted} m vs {expected} m"
+    );
+    let (lo, hi) = r.burst_range_m;
+    assert!(
+        lo.unwrap() < predicted && predicted < hi.unwrap(),
+        "{lo:?} {hi:?}"
+    );
+}
