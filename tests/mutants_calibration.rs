@@ -153,3 +153,22 @@ fn a_case_is_evaluated_at_the_median_burst_diameter() {
         "{lo:?} {hi:?}"
     );
 }
+
+/// The descent law's least squares on a descent of constant speed: the hand log comes down at
+/// 10 m/s through every 1 km band, so ln v does not change with ln(ρ₀/ρ): k = 0 and the factor
+/// is the one that makes the sea-level law give 10 m/s, f = 2 g m / (ρ₀ C_d·A v²) =
+/// 2 · 9.80665 · 2.6 / (1.225 · C_d·A · 100) with the case's table C_d·A. (Caught:
+/// `calibration/fit.rs:580` the mean of ln v `Σ/n` → `Σ % n`, which moved the intercept and so
+/// f; the fit's later descent-time scaling makes f independent of the intercept, so only
+/// `fit_descent` itself shows it.)
+#[test]
+fn the_descent_fit_of_a_constant_speed_descent_is_flat() {
+    use habrisk::physics::calibration::fit::{FlightCase, fit_descent};
+    let case = FlightCase::from_log(synthetic_log(3.6)).unwrap();
+    let a = case.parachute_drag_area_m2;
+    assert!(a > 1.0 && a < 10.0, "{a}");
+    let (k, f) = fit_descent(&[&case]).expect("fit");
+    assert!(k.abs() < 1e-3, "k {k}");
+    let expected = 2.0 * 9.80665 * 2.6 / (1.225 * a * 100.0);
+    assert!((f / expected - 1.0).abs() < 2e-3, "f {f} vs {expected}");
+}
