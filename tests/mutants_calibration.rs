@@ -172,3 +172,29 @@ fn the_descent_fit_of_a_constant_speed_descent_is_flat() {
     let expected = 2.0 * 9.80665 * 2.6 / (1.225 * a * 100.0);
     assert!((f / expected - 1.0).abs() < 2e-3, "f {f} vs {expected}");
 }
+
+/// The film check's table (docs/validation.md, "Burst, per size and the film temperature"): one
+/// row per case that shows a burst factor, in order, with the factor `burst_factor` gives and
+/// the film's excess over the air where the flight reaches the logged burst — 0 K with the
+/// thermal model off, where the film is reported at the air's temperature. The slow fill of
+/// the test above shows no factor and has no row. (Caught: `calibration/fit.rs:826`
+/// `burst_factors_with_film` → one `xyzzy` row.)
+#[test]
+fn the_film_table_has_a_row_per_case_with_a_burst_factor() {
+    use habrisk::physics::calibration::fit::{
+        FlightCase, Model, burst_factor, burst_factors_with_film,
+    };
+    let model = Model::calibrated(Calibration::EOSS);
+    let case = |neck_lift_kg: f64| {
+        let mut c = FlightCase::from_log(synthetic_log(neck_lift_kg)).unwrap();
+        c.plan.thermal_enabled = false;
+        c
+    };
+    let cases = [case(3.6), case(2.66)];
+    let rows = burst_factors_with_film(&cases, &model).unwrap();
+    assert_eq!(rows.len(), 1, "{rows:?}");
+    let (name, factor, film) = &rows[0];
+    assert_eq!(name, "hand");
+    assert_eq!(Some(*factor), burst_factor(&cases[0], &model).unwrap());
+    assert_eq!(*film, 0.0);
+}

@@ -69,6 +69,10 @@ pub fn law_with_width(cd_low: f64, cd_high: f64, re_transition: f64) -> LatexDra
         )),
     }
 }
+/// How much longer than the real flight took to reach its burst a model flight flown without
+/// bursting may climb to reach the logged burst altitude, s (the burst factor, the drag fit's
+/// mean rate and the film check all read the model there; a flight slower than this shows none).
+pub const BURST_SEARCH_MARGIN_S: f64 = 3_600.0;
 /// Burst quantiles whose range the validation checks (the members' 5–95 %).
 pub const BURST_RANGE: (f64, f64) = (0.05, 0.95);
 
@@ -546,7 +550,7 @@ pub fn burst_factor(case: &FlightCase, model: &Model) -> Result<Option<f64>> {
     let Some(b) = case.metrics.burst else {
         return Ok(None);
     };
-    let max = b.time_unix_s - case.metrics.launch.time_unix_s + 3_600.0;
+    let max = b.time_unix_s - case.metrics.launch.time_unix_s + BURST_SEARCH_MARGIN_S;
     let (_, pts) = case.fly(model, 99.0, max)?;
     let i = pts.iter().position(|p| p.point.alt_m >= b.alt_m);
     Ok(i.filter(|&i| i > 0).map(|i| {
@@ -755,7 +759,7 @@ pub fn fit(cases: &[FlightCase], source: &str) -> Result<Calibration> {
                     .fly(
                         &model,
                         99.0,
-                        b.time_unix_s - c.metrics.launch.time_unix_s + 3_600.0,
+                        b.time_unix_s - c.metrics.launch.time_unix_s + BURST_SEARCH_MARGIN_S,
                     )
                     .ok()?;
                 let p = mean_rate_between(&pts, z0, z1)?;
@@ -829,12 +833,12 @@ pub fn burst_factors_with_film(
         let Some(x) = burst_factor(c, model)? else {
             continue;
         };
-        let max = b.time_unix_s - c.metrics.launch.time_unix_s + 600.0;
+        let max = b.time_unix_s - c.metrics.launch.time_unix_s + BURST_SEARCH_MARGIN_S;
         let (_, pts) = c.fly(model, 99.0, max)?;
         let film = pts
             .iter()
             .find(|p| p.point.alt_m >= b.alt_m)
-            .map(|p| p.state.film_temperature_k - p.air_temperature_k)
+            .map(|p| p.film_temperature_k - p.air_temperature_k)
             .unwrap_or(f64::NAN);
         out.push((c.log.name.clone(), x, film));
     }
