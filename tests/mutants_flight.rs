@@ -26,21 +26,21 @@ impl VerticalModel for ConstantFall {
     }
 }
 
-/// Up at 5 m/s from 150 m (flat ground at 150 m) to a 20 000 m burst, down at 10 m/s: by hand
-/// the burst is 19 850 / 5 = 3 970 s after launch and the landing 19 850 / 10 = 1 985 s later,
-/// at 5 955 s. With a 7 s step both events fall inside a step (3 970 = 567 · 7 + 1; 1 985 =
-/// 283 · 7 + 4), so both are located by the in-step search, and the times the path points
-/// carry (what the zone checks and the CSV read) must be those instants.
-/// (Caught: `integrator.rs:527` the event iterate evaluated at `t + θ·h` → `t + θ/h`, which
-/// stamped the burst 1 − 1/49 s early.)
-#[test]
-fn events_inside_a_step_carry_the_time_of_the_event() {
+/// Launch of the constant-rate flight, Unix s.
+const LAUNCH_UNIX_S: f64 = 1.777e9;
+
+/// The constant-rate flight of the tests below, on the built-in profile without wind error:
+/// launched at 39° N 77° W from 150 m (flat ground at 150 m), up at 5 m/s to a 20 000 m burst,
+/// down at 10 m/s, 7 s steps. Returns the result and every observed track point.
+fn up_and_down() -> (
+    habrisk::flight::integrator::FlightResult,
+    Vec<habrisk::flight::integrator::TrackPoint>,
+) {
     let weather = BuiltinWeather::new("midlatitude", 150.0).expect("built-in profile");
-    let launch_unix_s = 1.777e9;
     let setup = FlightSetup {
         weather: &weather,
         wind: &NoPerturbation,
-        launch_unix_s,
+        launch_unix_s: LAUNCH_UNIX_S,
         time_step_s: 7.0,
         max_duration_s: 20_000.0,
     };
@@ -56,7 +56,25 @@ fn events_inside_a_step_carry_the_time_of_the_event() {
         ascent_rate_mps: 5.0,
         burst_altitude_m: 20_000.0,
     };
-    let r = fly(&setup, &ascent, &ConstantFall, start, &mut |_| {}).expect("covered");
+    let mut track = Vec::new();
+    let r = fly(&setup, &ascent, &ConstantFall, start, &mut |p| {
+        track.push(*p)
+    })
+    .expect("covered");
+    (r, track)
+}
+
+/// Up at 5 m/s from 150 m (flat ground at 150 m) to a 20 000 m burst, down at 10 m/s: by hand
+/// the burst is 19 850 / 5 = 3 970 s after launch and the landing 19 850 / 10 = 1 985 s later,
+/// at 5 955 s. With a 7 s step both events fall inside a step (3 970 = 567 · 7 + 1; 1 985 =
+/// 283 · 7 + 4), so both are located by the in-step search, and the times the path points
+/// carry (what the zone checks and the CSV read) must be those instants.
+/// (Caught: `integrator.rs:527` the event iterate evaluated at `t + θ·h` → `t + θ/h`, which
+/// stamped the burst 1 − 1/49 s early.)
+#[test]
+fn events_inside_a_step_carry_the_time_of_the_event() {
+    let launch_unix_s = LAUNCH_UNIX_S;
+    let (r, _) = up_and_down();
     assert_eq!(r.status, FlightStatus::Landed);
     let burst = r.burst.expect("burst");
     for (what, p, t_s, alt_m) in [
@@ -89,31 +107,7 @@ fn events_inside_a_step_carry_the_time_of_the_event() {
 #[test]
 fn the_result_s_burst_is_the_track_s_burst_point() {
     use habrisk::flight::integrator::{Phase, TrackPoint};
-    let weather = BuiltinWeather::new("midlatitude", 150.0).expect("built-in profile");
-    let setup = FlightSetup {
-        weather: &weather,
-        wind: &NoPerturbation,
-        launch_unix_s: 1.777e9,
-        time_step_s: 7.0,
-        max_duration_s: 20_000.0,
-    };
-    let start = FlightState {
-        t_s: 0.0,
-        lat_deg: 39.0,
-        lon_deg: -77.0,
-        alt_m: 150.0,
-        gas_temperature_k: 288.0,
-        film_temperature_k: 288.0,
-    };
-    let ascent = ConstantAscent {
-        ascent_rate_mps: 5.0,
-        burst_altitude_m: 20_000.0,
-    };
-    let mut track: Vec<TrackPoint> = Vec::new();
-    let r = fly(&setup, &ascent, &ConstantFall, start, &mut |p| {
-        track.push(*p)
-    })
-    .expect("covered");
+    let (r, track) = up_and_down();
     let burst = r.burst.expect("burst");
     let at_burst: Vec<&TrackPoint> = track
         .iter()
@@ -313,34 +307,9 @@ fn a_flight_s_own_winds_switch_to_the_descent_s_at_the_real_burst() {
 /// interpolation `x + f·(y − x)` → `x − f·(y − x)`, which extrapolated above the step's start.)
 #[test]
 fn a_path_cut_at_an_altitude_ends_at_that_altitude_and_instant() {
-    use habrisk::flight::integrator::TrackPoint;
     use habrisk::flight::log::analysis::metrics_of_path;
-    let weather = BuiltinWeather::new("midlatitude", 150.0).expect("built-in profile");
-    let launch_unix_s = 1.777e9;
-    let setup = FlightSetup {
-        weather: &weather,
-        wind: &NoPerturbation,
-        launch_unix_s,
-        time_step_s: 7.0,
-        max_duration_s: 20_000.0,
-    };
-    let start = FlightState {
-        t_s: 0.0,
-        lat_deg: 39.0,
-        lon_deg: -77.0,
-        alt_m: 150.0,
-        gas_temperature_k: 288.0,
-        film_temperature_k: 288.0,
-    };
-    let ascent = ConstantAscent {
-        ascent_rate_mps: 5.0,
-        burst_altitude_m: 20_000.0,
-    };
-    let mut track: Vec<TrackPoint> = Vec::new();
-    fly(&setup, &ascent, &ConstantFall, start, &mut |p| {
-        track.push(*p)
-    })
-    .expect("covered");
+    let launch_unix_s = LAUNCH_UNIX_S;
+    let (_, track) = up_and_down();
     let m = metrics_of_path(&track, Some(1_234.5)).expect("metrics");
     let end = m.landing;
     assert!((end.alt_m - 1_234.5).abs() < 1e-6, "{} m", end.alt_m);
