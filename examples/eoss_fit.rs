@@ -3,6 +3,12 @@
 //!
 //! `cargo run --release --example eoss_fit [-- DIR]` (DIR: the folder of `eoss-NNN.csv`, default
 //! `$HABRISK_SHARED_DATA/flights/eoss` or `../shared/data/flights/eoss`).
+//!
+//! Other runs, by environment variable (docs/validation.md): `EOSS_CONVECTION=farley` (fit and
+//! hold back with Farley's convection forms), `EOSS_PER_SIZE_BURST=1` (burst Weibulls per size,
+//! held back), `EOSS_PER_SIZE_FIT=1` (a whole calibration per size, held back),
+//! `EOSS_FLOORS_ONLY=1`, `EOSS_DESCENT_GROUPS=1`, `EOSS_DECOMPOSE_SHIPPED=1`, `EOSS_DEBUG=NAME`,
+//! `EOSS_PLOTS=DIR`.
 
 use std::path::PathBuf;
 

@@ -73,16 +73,6 @@ pub enum ConvectionForms {
     Farley,
 }
 
-impl ConvectionForms {
-    /// The plan's name of the forms (`[thermal] convection`).
-    pub fn name(self) -> &'static str {
-        match self {
-            ConvectionForms::RanzMarshall => "ranz-marshall",
-            ConvectionForms::Farley => "farley",
-        }
-    }
-}
-
 /// The latex film habrisk uses (see [`FilmProperties`] for the sources).
 pub const LATEX_FILM: FilmProperties = FilmProperties {
     specific_heat_j_per_kg_k: 1900.0,
