@@ -15,9 +15,11 @@ use std::path::PathBuf;
 use habrisk::flight::log::eoss;
 use habrisk::physics::calibration::Calibration;
 use habrisk::physics::calibration::decompose::{ORACLES, recomposed_landing_error_m};
+use habrisk::physics::calibration::evaluate::{
+    CaseResult, Summary, burst_factors_with_film, cross_validate, evaluate_all, evaluate_case,
+};
 use habrisk::physics::calibration::fit::{
-    CaseResult, FlightCase, Model, Summary, WindSwitch, burst_factor, burst_factors_with_film,
-    cross_validate, evaluate_all, evaluate_case, fit, fit_weibull,
+    FlightCase, Model, WindSwitch, burst_factor, fit, fit_weibull,
 };
 use habrisk::physics::thermal::ConvectionForms;
 
@@ -131,12 +133,15 @@ fn per_size_burst(cases: &[FlightCase]) -> habrisk::Result<()> {
                 by_size.entry(size.round() as i64).or_default().push(x);
             }
         }
+        // The fold's Weibull of each size with ≥ 10 training flights, fitted once.
+        let fitted: std::collections::BTreeMap<i64, (f64, f64)> = by_size
+            .iter()
+            .filter(|(_, x)| x.len() >= 10)
+            .filter_map(|(s, x)| Some((*s, fit_weibull(x)?)))
+            .collect();
         for (i, c) in usable.iter().enumerate().filter(|(i, _)| i % K == fold) {
             let size = c.log.fill.balloon_size_g.map(|s| s.round() as i64);
-            let own = size
-                .and_then(|s| by_size.get(&s))
-                .filter(|x| x.len() >= 10)
-                .and_then(|x| fit_weibull(x));
+            let own = size.and_then(|s| fitted.get(&s)).copied();
             per_size[i] = Some(match own {
                 Some((scale, shape)) => evaluate_case(
                     c,
@@ -151,8 +156,8 @@ fn per_size_burst(cases: &[FlightCase]) -> habrisk::Result<()> {
         }
         let fits: Vec<String> = by_size
             .iter()
-            .map(|(s, x)| match fit_weibull(x) {
-                Some((scale, shape)) if x.len() >= 10 => {
+            .map(|(s, x)| match fitted.get(s) {
+                Some((scale, shape)) => {
                     format!(
                         "{s} g: {} flights, scale {scale:.3}, shape {shape:.2}",
                         x.len()
@@ -175,19 +180,22 @@ fn per_size_burst(cases: &[FlightCase]) -> habrisk::Result<()> {
         Summary::of(&per_size)
     );
     for size in [1500.0, 2000.0, 3000.0] {
-        let pick = |v: &[CaseResult]| -> Vec<CaseResult> {
-            v.iter()
-                .filter(|r| r.balloon_size_g == size)
-                .cloned()
-                .collect()
-        };
         println!(
             "{size:.0} g: pooled {:?}\n        per size {:?}",
-            Summary::of(&pick(&held)),
-            Summary::of(&pick(&per_size))
+            Summary::of(&of_size(&held, size)),
+            Summary::of(&of_size(&per_size, size))
         );
     }
     Ok(())
+}
+
+/// The results of the flights of one balloon size, g.
+fn of_size(results: &[CaseResult], size_g: f64) -> Vec<CaseResult> {
+    results
+        .iter()
+        .filter(|r| r.balloon_size_g == size_g)
+        .cloned()
+        .collect()
 }
 
 /// A whole calibration per balloon size, held back: the 5-fold cross-validation run on the
@@ -212,14 +220,9 @@ fn per_size_fit(cases: &[FlightCase]) -> habrisk::Result<()> {
         for c in &cals {
             println!("  fold: {}", c.describe());
         }
-        let pick: Vec<CaseResult> = pooled
-            .iter()
-            .filter(|r| r.balloon_size_g == size)
-            .cloned()
-            .collect();
         println!(
             "{size:.0} g, pooled fit held back:   {:?}",
-            Summary::of(&pick)
+            Summary::of(&of_size(&pooled, size))
         );
         println!(
             "{size:.0} g, own-size fit held back: {:?}",

@@ -38,6 +38,16 @@ fn synthetic_log(neck_lift_kg: f64) -> habrisk::flight::log::FlightLog {
     hand_log::log(neck_lift_kg, layered_wind, layered_wind)
 }
 
+/// The hand-written flight as a calibration case with the thermal model off (gas and film at the
+/// air's temperature), so that its ascent has the hand bounds of the tests below.
+fn thermal_off_case(neck_lift_kg: f64) -> habrisk::physics::calibration::fit::FlightCase {
+    let mut c =
+        habrisk::physics::calibration::fit::FlightCase::from_log(synthetic_log(neck_lift_kg))
+            .unwrap();
+    c.plan.thermal_enabled = false;
+    c
+}
+
 /// With the real ascent, burst and descent timing a flight's own sounding carries it back to its
 /// real landing (the docs' "all real" row): the hand-written log drifts on a wind of 15 m/s east
 /// below 8 km and 5 m/s above and 3 m/s north, so its 1 840 s descent alone moves it
@@ -81,14 +91,9 @@ fn a_log_recomposed_from_its_own_parts_lands_where_it_landed() {
 /// which lets the slow flight climb on and report a factor.)
 #[test]
 fn a_model_that_cannot_reach_the_logged_burst_in_time_gives_no_burst_factor() {
-    use habrisk::physics::calibration::fit::{FlightCase, Model, burst_factor};
+    use habrisk::physics::calibration::fit::{Model, burst_factor};
     let model = Model::calibrated(Calibration::EOSS);
-    let case = |neck_lift_kg: f64| {
-        let mut c = FlightCase::from_log(synthetic_log(neck_lift_kg)).unwrap();
-        c.plan.thermal_enabled = false;
-        c
-    };
-    let slow = case(2.66);
+    let slow = thermal_off_case(2.66);
     let (_, pts) = slow.fly(&model, 99.0, 7_280.0).unwrap();
     let top = pts.iter().map(|p| p.point.alt_m).fold(0.0, f64::max);
     eprintln!("the slow fill's top within the cap: {top:.0} m (8 566 m when written)");
@@ -97,14 +102,16 @@ fn a_model_that_cannot_reach_the_logged_burst_in_time_gives_no_burst_factor() {
         "{top} m: above the hand bound"
     );
     assert_eq!(burst_factor(&slow, &model).unwrap(), None);
-    let f = burst_factor(&case(3.6), &model).unwrap().expect("a factor");
+    let f = burst_factor(&thermal_off_case(3.6), &model)
+        .unwrap()
+        .expect("a factor");
     assert!(f > 0.5 && f < 1.0, "factor {f}");
 }
 
 /// The nominal flight flies the burst distribution's median factor: for Weibull(λ, k) the median
 /// is λ (ln 2)^(1/k), by hand 1.010 · 0.693147^(1/9.688) = 0.97250 for the shipped fit, and
-/// 1.2 · √(ln 2) = 1.2 · 0.832555 = 0.99907 for Weibull(1.2, 2); with no spread (shape 0) the nominal diameter
-/// itself, 1. (Caught: `physics/calibration.rs:77` `nominal_burst_factor` → 1.0.)
+/// 1.2 · √(ln 2) = 1.2 · 0.832555 = 0.99907 for Weibull(1.2, 2); with no spread (shape 0)
+/// the nominal diameter itself, 1. (Caught: `physics/calibration.rs:77` `nominal_burst_factor` → 1.0.)
 #[test]
 fn the_nominal_burst_factor_is_the_weibull_median() {
     let shipped = Calibration::EOSS;
@@ -132,7 +139,8 @@ fn the_nominal_burst_factor_is_the_weibull_median() {
 #[test]
 fn a_case_is_evaluated_at_the_median_burst_diameter() {
     use habrisk::flight::log::analysis::metrics_of_path;
-    use habrisk::physics::calibration::fit::{FlightCase, Model, evaluate_case};
+    use habrisk::physics::calibration::evaluate::evaluate_case;
+    use habrisk::physics::calibration::fit::{FlightCase, Model};
     let case = FlightCase::from_log(synthetic_log(3.6)).unwrap();
     assert_eq!(case.nominal_burst_diameter_m, 9.44);
     let model = Model::calibrated(Calibration::EOSS);
@@ -181,16 +189,10 @@ fn the_descent_fit_of_a_constant_speed_descent_is_flat() {
 /// `burst_factors_with_film` → one `xyzzy` row.)
 #[test]
 fn the_film_table_has_a_row_per_case_with_a_burst_factor() {
-    use habrisk::physics::calibration::fit::{
-        FlightCase, Model, burst_factor, burst_factors_with_film,
-    };
+    use habrisk::physics::calibration::evaluate::burst_factors_with_film;
+    use habrisk::physics::calibration::fit::{Model, burst_factor};
     let model = Model::calibrated(Calibration::EOSS);
-    let case = |neck_lift_kg: f64| {
-        let mut c = FlightCase::from_log(synthetic_log(neck_lift_kg)).unwrap();
-        c.plan.thermal_enabled = false;
-        c
-    };
-    let cases = [case(3.6), case(2.66)];
+    let cases = [thermal_off_case(3.6), thermal_off_case(2.66)];
     let rows = burst_factors_with_film(&cases, &model).unwrap();
     assert_eq!(rows.len(), 1, "{rows:?}");
     let (name, factor, film) = &rows[0];

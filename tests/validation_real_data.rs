@@ -7,9 +7,8 @@ mod common;
 use std::path::PathBuf;
 
 use habrisk::flight::log::eoss;
-use habrisk::physics::calibration::fit::{
-    FlightCase, Model, Summary, cross_validate, evaluate_all,
-};
+use habrisk::physics::calibration::evaluate::{Summary, cross_validate, evaluate_all};
+use habrisk::physics::calibration::fit::{FlightCase, Model};
 
 fn eoss_dir() -> PathBuf {
     let dir = std::env::var_os(common::SHARED_DATA_VAR)

@@ -19,7 +19,8 @@ use crate::error::{Error, Result};
 use crate::flight::log::{ColumnNames, FlightLog, LogFormat, LogOptions, eoss, read_log};
 use crate::physics::balloon::neck_lift_from_gas_mass_kg;
 use crate::physics::calibration::Calibration;
-use crate::physics::calibration::fit::{FlightCase, Summary, cross_validate, fit};
+use crate::physics::calibration::evaluate::{Summary, cross_validate};
+use crate::physics::calibration::fit::{FlightCase, fit};
 use crate::physics::gas::GasProperties;
 use crate::plan::{DescentSpec, FlightPlan, Gas, Lift};
 

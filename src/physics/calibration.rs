@@ -10,6 +10,7 @@
 //! (`[model] calibration = "calibration.toml"`).
 
 pub mod decompose;
+pub mod evaluate;
 pub mod fit;
 
 use std::path::Path;
