@@ -1,9 +1,9 @@
 //! The zone index and the exact 4-D crossing test.
 //!
-//! [`ZoneIndex`] holds an R-tree of the bounding boxes of every polygon ("part") of every zone
-//! and, per part, its edges (a flat list for short rings, an R-tree for long ones). A
-//! [`ZoneTracker`] follows one member: for each path segment it finds the parts whose box meets
-//! the segment's box, cuts the segment to the part inside the zone's altitude band
+//! [`ZoneIndex`] holds the bounding boxes of every polygon ("part") of every zone, in an R-tree
+//! (point queries) and a uniform grid (the trackers' box queries, `super::grid`), and, per part,
+//! its edges (a flat list for short rings, an R-tree for long ones). A [`ZoneTracker`] follows
+//! one member: for each path segment it finds the parts whose box meets the segment's box, cuts the segment to the part inside the zone's altitude band
 //! ([`super::vertical::band_interval`]) and its active times, and intersects that sub-segment
 //! with the footprint: an end inside (crossing-number test over the edges), or the sub-segment
 //! meeting an edge (robust orientation predicates, Shewchuk's adaptive arithmetic through geo's
@@ -19,6 +19,8 @@ use geo::Coord;
 use geo::algorithm::kernels::{Kernel, Orientation, RobustKernel};
 use rstar::primitives::{GeomWithData, Rectangle};
 use rstar::{AABB, Envelope, RTree, RTreeObject};
+
+use super::grid::BoxGrid;
 
 use super::ZoneSet;
 use super::vertical::{ParamInterval, VerticalLimit, band_interval};
@@ -104,6 +106,9 @@ struct ZoneInfo {
 pub struct ZoneIndex {
     parts: Vec<Part>,
     tree: RTree<GeomWithData<Rectangle<[f64; 2]>, usize>>,
+    /// The parts' boxes again, in a uniform grid: the trackers' candidate queries (see
+    /// [`super::grid`] for why not the tree).
+    grid: BoxGrid,
     zones: Vec<ZoneInfo>,
 }
 
@@ -171,6 +176,8 @@ impl ZoneIndex {
                 .map(|(i, p)| GeomWithData::new(Rectangle::from_corners(p.min, p.max), i))
                 .collect(),
         );
+        let boxes: Vec<([f64; 2], [f64; 2])> = parts.iter().map(|p| (p.min, p.max)).collect();
+        let grid = BoxGrid::new(&boxes);
         let zones = zones
             .iter()
             .map(|z| ZoneInfo {
@@ -179,7 +186,12 @@ impl ZoneIndex {
                 active: z.active.clone(),
             })
             .collect();
-        ZoneIndex { parts, tree, zones }
+        ZoneIndex {
+            parts,
+            tree,
+            grid,
+            zones,
+        }
     }
 
     /// A tracker for one member.
@@ -444,22 +456,18 @@ impl ZoneTracker<'_> {
             self.cache_min = [min[0] - m, min[1] - m];
             self.cache_max = [max[0] + m, max[1] + m];
             self.candidates.clear();
-            self.candidates.extend(
-                index
-                    .tree
-                    .locate_in_envelope_intersecting(AABB::from_corners(
-                        self.cache_min,
-                        self.cache_max,
-                    ))
-                    .filter_map(|g| {
-                        let p = index.parts.get(g.data)?;
-                        Some(Candidate {
+            let candidates = &mut self.candidates;
+            index
+                .grid
+                .for_each_meeting(self.cache_min, self.cache_max, |i| {
+                    if let (Some(p), Ok(part)) = (index.parts.get(i), u32::try_from(i)) {
+                        candidates.push(Candidate {
                             min: p.min,
                             max: p.max,
-                            part: u32::try_from(g.data).ok()?,
-                        })
-                    }),
-            );
+                            part,
+                        });
+                    }
+                });
             // Only the candidate set depends on the margin, never an answer: every part whose
             // box meets a segment is in it.
             let n = self.candidates.len();
