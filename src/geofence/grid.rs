@@ -26,7 +26,8 @@ struct Item {
 
 /// Boxes per cell where they are spread evenly (the cell's area is this many times the area per
 /// box). Fewer, larger cells hold each box in fewer cells but test more per query; the corridor
-/// bench's instructions per member (callgrind) were 1.313 M at 1, 1.287 M at 4, 1.286 M at 9.
+/// bench's instructions per member (callgrind) were 1.313 M at 1, 1.287 M at 4, 1.286 M at 9
+/// (before `cell` lost its `floor`: 1.278 M at 4 now).
 const CELL_BOXES: f64 = 4.0;
 /// Most cells a box may take before it goes to the always-tested list.
 const WIDE_CELLS: usize = 64;
@@ -134,11 +135,13 @@ impl BoxGrid {
         grid
     }
 
-    /// The cell (column, row) of a point, clamped to the grid (NaN to cell 0).
+    /// The cell (column, row) of a point, clamped to the grid (NaN to cell 0). The cast
+    /// truncates, which is the floor for the non-negative values it is given (`floor` itself is
+    /// a libm call on baseline x86-64).
     #[inline]
     fn cell(&self, p: [f64; 2]) -> [usize; 2] {
         let at = |d: usize, n: usize| {
-            let c = ((p[d] - self.origin[d]) / self.size[d]).floor();
+            let c = (p[d] - self.origin[d]) / self.size[d];
             (c.max(0.0) as usize).min(n - 1)
         };
         [at(0, self.nx), at(1, self.ny)]
