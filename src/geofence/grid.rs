@@ -193,6 +193,8 @@ impl BoxGrid {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use rand::rngs::ChaCha8Rng;
+    use rand::{RngExt, SeedableRng};
 
     /// Every box meeting the query, by brute force.
     fn brute(boxes: &[([f64; 2], [f64; 2])], min: [f64; 2], max: [f64; 2]) -> Vec<usize> {
@@ -215,13 +217,8 @@ mod tests {
     fn reports_every_meeting_box_once() {
         // A pseudo-random mix: many small boxes, a few long thin ones, one huge (the wide
         // list), boxes sharing edges and corners with the queries.
-        let mut s = 12345u64;
-        let mut r = || {
-            s = s
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (s >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut rng = ChaCha8Rng::seed_from_u64(12345);
+        let mut r = || rng.random::<f64>();
         let mut boxes = Vec::new();
         for _ in 0..2000 {
             let (x, y) = (-78.0 + 3.0 * r(), 39.0 + 2.0 * r());
