@@ -3,7 +3,8 @@
 //! [`ZoneIndex`] holds the bounding boxes of every polygon ("part") of every zone, in an R-tree
 //! (point queries) and a uniform grid (the trackers' box queries, `super::grid`), and, per part,
 //! its edges (a flat list for short rings, an R-tree for long ones). A [`ZoneTracker`] follows
-//! one member: for each path segment it finds the parts whose box meets the segment's box, cuts the segment to the part inside the zone's altitude band
+//! one member: for each path segment it finds the parts whose box meets the segment's box, cuts
+//! the segment to the part inside the zone's altitude band
 //! ([`super::vertical::band_interval`]) and its active times, and intersects that sub-segment
 //! with the footprint: an end inside (crossing-number test over the edges), or the sub-segment
 //! meeting an edge (robust orientation predicates, Shewchuk's adaptive arithmetic through geo's

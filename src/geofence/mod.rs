@@ -6,8 +6,8 @@
 //!
 //! Layout: [`schema`] (loading, validation, writing features), [`geometry`] (circles, great-circle
 //! densification, antimeridian unwrapping), [`vertical`] (limits and the part of a segment inside
-//! a band), [`index`] (R-tree and tracker), `grid` (the trackers' candidate grid), [`import`] (importers and the class mapping),
-//! [`check`] (`habrisk zones check`).
+//! a band), [`index`] (R-tree and tracker), `grid` (the trackers' candidate grid), [`import`]
+//! (importers and the class mapping), [`check`] (`habrisk zones check`).
 
 pub mod check;
 pub mod geometry;
