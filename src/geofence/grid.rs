@@ -253,6 +253,27 @@ mod tests {
         assert_eq!(query(&g, [f64::NAN; 2], [f64::NAN; 2]), Vec::<usize>::new());
     }
 
+    /// Points on a 4 × 4 lattice, 1° apart: the grid is 2 × 2 cells of 1.5°, and the lattice's
+    /// north-east point lies exactly on the grid's far edges, in the last cell (not one past it).
+    #[test]
+    fn boxes_on_the_far_edges_are_in_the_last_cells() {
+        let boxes: Vec<([f64; 2], [f64; 2])> = (0..16)
+            .map(|k| {
+                let p = [f64::from(k % 4), f64::from(k / 4)];
+                (p, p)
+            })
+            .collect();
+        let g = BoxGrid::new(&boxes);
+        assert_eq!((g.nx, g.ny), (2, 2));
+        assert_eq!(g.cell([3.0, 3.0]), [1, 1]);
+        assert_eq!(g.cell([1.5, 0.0]), [1, 0]);
+        assert_eq!(g.cell([-1.0, 7.0]), [0, 1]);
+        for (k, (p, _)) in boxes.iter().enumerate() {
+            assert_eq!(query(&g, *p, *p), vec![k]);
+        }
+        assert_eq!(query(&g, [0.5, 0.5], [3.0, 3.0]).len(), 9);
+    }
+
     #[test]
     fn empty_and_single_box_grids() {
         let g = BoxGrid::new(&[]);
