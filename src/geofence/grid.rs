@@ -147,21 +147,22 @@ impl BoxGrid {
         [at(0, self.nx), at(1, self.ny)]
     }
 
-    /// Calls `found` with every box that meets the closed box `min..max` (touching counts, as
-    /// for rstar's `locate_in_envelope_intersecting`), each once, in no particular order.
+    /// Calls `found` with the index, min and max corners of every box that meets the closed box
+    /// `min..max` (touching counts, as for rstar's `locate_in_envelope_intersecting`), each
+    /// once, in no particular order.
     #[inline]
     pub(super) fn for_each_meeting(
         &self,
         min: [f64; 2],
         max: [f64; 2],
-        mut found: impl FnMut(usize),
+        mut found: impl FnMut(u32, [f64; 2], [f64; 2]),
     ) {
         let meets = |it: &Item| {
             it.min[0] <= max[0] && it.min[1] <= max[1] && it.max[0] >= min[0] && it.max[1] >= min[1]
         };
         for it in &self.wide {
             if meets(it) {
-                found(it.part as usize);
+                found(it.part, it.min, it.max);
             }
         }
         if self.items.is_empty() {
@@ -182,7 +183,7 @@ impl BoxGrid {
                         && x as u32 == it.first_cell[0].max(x0 as u32)
                         && y as u32 == it.first_cell[1].max(y0 as u32)
                     {
-                        found(it.part as usize);
+                        found(it.part, it.min, it.max);
                     }
                 }
             }
@@ -206,9 +207,19 @@ mod tests {
             .collect()
     }
 
-    fn query(g: &BoxGrid, min: [f64; 2], max: [f64; 2]) -> Vec<usize> {
+    /// What the grid of `boxes` reports for the query, sorted; each box with its own corners.
+    fn query(
+        g: &BoxGrid,
+        boxes: &[([f64; 2], [f64; 2])],
+        min: [f64; 2],
+        max: [f64; 2],
+    ) -> Vec<usize> {
         let mut v = Vec::new();
-        g.for_each_meeting(min, max, |i| v.push(i));
+        g.for_each_meeting(min, max, |i, lo, hi| {
+            let i = i as usize;
+            assert_eq!((lo, hi), boxes[i], "box {i} reported with other corners");
+            v.push(i);
+        });
         v.sort_unstable();
         v
     }
@@ -238,19 +249,25 @@ mod tests {
             let (w, h) = (0.2 * r() * r(), 0.2 * r() * r());
             let (min, max) = ([x, y], [x + w, y + h]);
             assert_eq!(
-                query(&g, min, max),
+                query(&g, &boxes, min, max),
                 brute(&boxes, min, max),
                 "query {min:?}..{max:?}"
             );
         }
         // Touching counts: the degenerate box and a query whose corner is a box's corner.
         let (a, b) = boxes[0];
-        assert!(query(&g, b, [b[0] + 1e-3, b[1] + 1e-3]).contains(&0));
-        assert!(query(&g, [a[0] - 1e-3, a[1] - 1e-3], a).contains(&0));
-        assert!(query(&g, [-77.0, 40.0], [-77.0, 40.0]).contains(&(boxes.len() - 1)));
+        assert!(query(&g, &boxes, b, [b[0] + 1e-3, b[1] + 1e-3]).contains(&0));
+        assert!(query(&g, &boxes, [a[0] - 1e-3, a[1] - 1e-3], a).contains(&0));
+        assert!(query(&g, &boxes, [-77.0, 40.0], [-77.0, 40.0]).contains(&(boxes.len() - 1)));
         // Outside the grid and NaN: only what truly meets.
-        assert_eq!(query(&g, [10.0, 10.0], [11.0, 11.0]), Vec::<usize>::new());
-        assert_eq!(query(&g, [f64::NAN; 2], [f64::NAN; 2]), Vec::<usize>::new());
+        assert_eq!(
+            query(&g, &boxes, [10.0, 10.0], [11.0, 11.0]),
+            Vec::<usize>::new()
+        );
+        assert_eq!(
+            query(&g, &boxes, [f64::NAN; 2], [f64::NAN; 2]),
+            Vec::<usize>::new()
+        );
     }
 
     /// Points on a 4 × 4 lattice, 1° apart: the grid is 2 × 2 cells of 1.5°, and the lattice's
@@ -269,18 +286,22 @@ mod tests {
         assert_eq!(g.cell([1.5, 0.0]), [1, 0]);
         assert_eq!(g.cell([-1.0, 7.0]), [0, 1]);
         for (k, (p, _)) in boxes.iter().enumerate() {
-            assert_eq!(query(&g, *p, *p), vec![k]);
+            assert_eq!(query(&g, &boxes, *p, *p), vec![k]);
         }
-        assert_eq!(query(&g, [0.5, 0.5], [3.0, 3.0]).len(), 9);
+        assert_eq!(query(&g, &boxes, [0.5, 0.5], [3.0, 3.0]).len(), 9);
     }
 
     #[test]
     fn empty_and_single_box_grids() {
-        let g = BoxGrid::new(&[]);
-        assert!(query(&g, [-180.0, -90.0], [180.0, 90.0]).is_empty());
-        let one = [([1.0, 2.0], [1.0, 2.0])];
-        let g = BoxGrid::new(&one);
-        assert_eq!(query(&g, [0.0, 0.0], [5.0, 5.0]), vec![0]);
-        assert_eq!(query(&g, [1.5, 0.0], [5.0, 5.0]), Vec::<usize>::new());
+        let boxes = [];
+        let g = BoxGrid::new(&boxes);
+        assert!(query(&g, &boxes, [-180.0, -90.0], [180.0, 90.0]).is_empty());
+        let boxes = [([1.0, 2.0], [1.0, 2.0])];
+        let g = BoxGrid::new(&boxes);
+        assert_eq!(query(&g, &boxes, [0.0, 0.0], [5.0, 5.0]), vec![0]);
+        assert_eq!(
+            query(&g, &boxes, [1.5, 0.0], [5.0, 5.0]),
+            Vec::<usize>::new()
+        );
     }
 }

@@ -460,14 +460,8 @@ impl ZoneTracker<'_> {
             let candidates = &mut self.candidates;
             index
                 .grid
-                .for_each_meeting(self.cache_min, self.cache_max, |i| {
-                    if let (Some(p), Ok(part)) = (index.parts.get(i), u32::try_from(i)) {
-                        candidates.push(Candidate {
-                            min: p.min,
-                            max: p.max,
-                            part,
-                        });
-                    }
+                .for_each_meeting(self.cache_min, self.cache_max, |part, min, max| {
+                    candidates.push(Candidate { min, max, part });
                 });
             // Only the candidate set depends on the margin, never an answer: every part whose
             // box meets a segment is in it.
